@@ -1,0 +1,1 @@
+//! ballast-analysis: Curves, micromechanics and fits, fed only by ballast-core snapshots.

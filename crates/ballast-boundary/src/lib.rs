@@ -1,0 +1,1 @@
+//! ballast-boundary: Walls with prescribed motion, servo control and wall stress measurement.

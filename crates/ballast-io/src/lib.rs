@@ -1,0 +1,1 @@
+//! ballast-io: Outputs: MCAP recordings, VTK for ParaView, bincode checkpoints, CSV/JSON.

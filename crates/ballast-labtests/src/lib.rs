@@ -1,0 +1,1 @@
+//! ballast-labtests: Specimen preparation and lab-test scenes: direct shear.
