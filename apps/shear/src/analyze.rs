@@ -1,18 +1,108 @@
-//! `shear analyze`: micromechanics of saved states (owned by the analysis work).
+//! `shear analyze`: micromechanics of saved states, curve analysis, strength envelope.
+//!
+//! - `shear analyze STATE_OR_RUNDIR --out DIR`
+//! - `shear analyze envelope RUNDIR... --out DIR [--sigma-c-mpa 130]`
+//!
+//! The work is done by `ballast-analysis`; this file only reads the arguments.
 
+use std::path::PathBuf;
+
+use ballast_analysis::{analyze_envelope, analyze_path, AnalyzeOptions};
 use clap::Args;
 
 /// Arguments of `shear analyze`.
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
-    /// A state directory (bodies.csv + contacts.csv) or a run directory (states/<label>/ + curve.csv).
-    pub input: std::path::PathBuf,
+    /// A state directory (bodies.csv + contacts.csv) or a run directory (states/<label>/ +
+    /// curve.csv); or the word `envelope` followed by run directories.
+    #[arg(required = true, num_args = 1.., value_name = "STATE_OR_RUNDIR | envelope RUNDIR...")]
+    pub inputs: Vec<PathBuf>,
     /// Output directory.
     #[arg(long)]
-    pub out: std::path::PathBuf,
+    pub out: PathBuf,
+    /// For a single state: the earlier state that rotations and displacements are measured from.
+    #[arg(long, value_name = "STATE_DIR")]
+    pub reference: Option<PathBuf>,
+    /// Polar histogram bin width, degrees.
+    #[arg(long, default_value_t = 10.0)]
+    pub polar_bin_deg: f64,
+    /// Depth bin of the contact-force profile, mm.
+    #[arg(long, default_value_t = 10.0)]
+    pub depth_bin_mm: f64,
+    /// Rotation histogram bin, degrees.
+    #[arg(long, default_value_t = 1.0)]
+    pub rotation_bin_deg: f64,
+    /// Half thickness of the vertical section through the middle of the specimen, mm.
+    #[arg(long, default_value_t = 50.0)]
+    pub section_half_thickness_mm: f64,
+    /// Layer height used to locate the shear band, mm.
+    #[arg(long, default_value_t = 20.0)]
+    pub shear_band_layer_mm: f64,
+    /// Shear-strain window of the dilation-rate slope, % strain.
+    #[arg(long, default_value_t = 1.0)]
+    pub slope_window_percent: f64,
+    /// Force-chain pictures show only contacts above the mean force.
+    #[arg(long)]
+    pub strong_chains_only: bool,
+    /// Write no pictures.
+    #[arg(long)]
+    pub no_pictures: bool,
+    /// Uniaxial compressive strength of the parent rock σc for the envelope, MPa.
+    #[arg(long, default_value_t = 130.0)]
+    pub sigma_c_mpa: f64,
+}
+
+fn check(name: &str, v: f64) -> Result<f64, String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("--{name} must be a positive number (got {v})"))
+    }
 }
 
 /// Run `shear analyze`.
-pub fn run(_args: AnalyzeArgs) -> Result<(), String> {
-    Err("shear analyze is not built yet".into())
+pub fn run(args: AnalyzeArgs) -> Result<(), String> {
+    let mut opts = AnalyzeOptions {
+        rotation_bin_deg: check("rotation-bin-deg", args.rotation_bin_deg)?,
+        section_half_thickness_m: check(
+            "section-half-thickness-mm",
+            args.section_half_thickness_mm,
+        )? * 1e-3,
+        shear_band_layer_m: check("shear-band-layer-mm", args.shear_band_layer_mm)? * 1e-3,
+        strong_chains_only: args.strong_chains_only,
+        pictures: !args.no_pictures,
+        reference: args.reference.clone(),
+        ..AnalyzeOptions::default()
+    };
+    opts.micromechanics.polar_bin_deg = check("polar-bin-deg", args.polar_bin_deg)?;
+    opts.micromechanics.depth_bin_m = check("depth-bin-mm", args.depth_bin_mm)? * 1e-3;
+    opts.curve.slope_window_percent = check("slope-window-percent", args.slope_window_percent)?;
+    let written = if args.inputs[0].as_os_str() == "envelope" && !args.inputs[0].exists() {
+        let runs = &args.inputs[1..];
+        if runs.is_empty() {
+            return Err("shear analyze envelope needs at least two run directories".into());
+        }
+        let sigma_c_pa = check("sigma-c-mpa", args.sigma_c_mpa)? * 1e6;
+        let (env, written) = analyze_envelope(runs, &args.out, Some(sigma_c_pa), &opts)
+            .map_err(|e| e.to_string())?;
+        println!(
+            "strength envelope τp/σc = {:.4}·(σn/σc)^{:.4} (σc = {} MPa, R² = {:.4}, {} runs)",
+            env.a,
+            env.b,
+            env.sigma_c_pa * 1e-6,
+            env.r_squared,
+            env.points.len()
+        );
+        written
+    } else {
+        if args.inputs.len() > 1 {
+            return Err(format!(
+                "shear analyze takes one state or run directory (got {}); use `shear analyze envelope RUNDIR...` for several runs",
+                args.inputs.len()
+            ));
+        }
+        analyze_path(&args.inputs[0], &args.out, &opts).map_err(|e| e.to_string())?
+    };
+    println!("wrote {} files to {}", written.len(), args.out.display());
+    Ok(())
 }

@@ -3,9 +3,15 @@
 use clap::{Parser, Subcommand};
 
 mod analyze;
+mod progress;
+mod simulate;
 
 #[derive(Debug, Parser)]
-#[command(name = "shear", version, about = "ballast: DEM of railway ballast in laboratory tests")]
+#[command(
+    name = "shear",
+    version,
+    about = "ballast: DEM of railway ballast in laboratory tests"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -13,6 +19,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
+    Simulate(simulate::SimulateArgs),
     /// Micromechanics and curve analysis of saved states and runs.
     Analyze(analyze::AnalyzeArgs),
 }
@@ -20,6 +28,7 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Simulate(a) => simulate::run(a),
         Command::Analyze(a) => analyze::run(a),
     };
     if let Err(e) = result {

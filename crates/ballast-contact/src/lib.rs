@@ -5,6 +5,17 @@
 //!
 //! - [`broad_phase`]: candidate sphere pairs for strongly polydisperse packings (multilevel grid
 //!   with Verlet lists and a skin).
-//! - narrow phase and contact laws follow in their own modules.
+//! - [`narrow`]: sphere–sphere, sphere–plane and sphere–rectangle overlap, normal and point.
+//! - [`laws`]: contact laws, one file each, behind the [`laws::ContactLaw`] trait and the
+//!   [`laws::Law`] registry; [`laws::PairParameters`] combines two materials (stiffnesses in
+//!   series, the smaller friction).
+//!
+//! Sign convention everywhere: the normal `n` points from body `i` to body `j` (or to the wall);
+//! a law returns the force **on `j`** (the force on `i` is its opposite).
 
 pub mod broad_phase;
+pub mod laws;
+pub mod narrow;
+
+pub use laws::{ContactForce, ContactHistory, ContactKinematics, ContactLaw, Law, PairParameters};
+pub use narrow::{Overlap, WallGeometry};

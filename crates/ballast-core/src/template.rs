@@ -168,7 +168,7 @@ impl ClumpTemplate {
                 )));
             }
             let ev = m.symmetric_eigenvalues();
-            if ev.iter().any(|&e| !(e > 0.0)) {
+            if ev.iter().any(|&e| e.is_nan() || e <= 0.0) {
                 return Err(DataError::new(format!(
                     "template '{}': inertia_per_density_m5 is not positive definite",
                     self.name

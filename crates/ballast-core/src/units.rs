@@ -60,3 +60,35 @@ mod tests {
         assert_eq!(parse_length_m("2m", true).unwrap(), 2.0);
     }
 }
+
+/// Displays an `f64` in its shortest round-trip form, with an exponent only for very large or
+/// small magnitudes, so CSV files are exact and readable (`0.0125`, `8.77e-15`).
+#[derive(Debug, Clone, Copy)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || (1e-4..1e15).contains(&a) || !a.is_finite() {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
+#[cfg(test)]
+mod num_tests {
+    use super::Num;
+    #[test]
+    fn round_trips() {
+        for x in [0.0, 1.0, -0.0125, 8.771569289291013e-15, 3.2e20, 1.0 / 3.0] {
+            let s = Num(x).to_string();
+            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{s}");
+        }
+        assert_eq!(
+            Num(8.771569289291013e-15).to_string(),
+            "8.771569289291013e-15"
+        );
+    }
+}

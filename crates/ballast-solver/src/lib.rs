@@ -1,1 +1,38 @@
-//! ballast-solver: The DEM kernel: bodies, clump rigid-body dynamics, integrator, damping, time step, parallel loops.
+//! # ballast-solver
+//!
+//! The DEM kernel. A [`World`] owns every body, sphere, wall and contact, addressed by index;
+//! [`World::step`] advances it by one explicit central-difference (leapfrog) step.
+//!
+//! - [`WorldBuilder`]: materials, bodies ([`BodyDef`]: spheres or clumps from a
+//!   [`ballast_core::ClumpTemplate`]), walls ([`WallDef`]), gravity, damping, time step.
+//! - [`timestep`]: the critical time step estimate and the check of a requested step.
+//! - [`World::snapshot_bodies`], [`World::snapshot_contacts`], [`World::snapshot_spheres`],
+//!   [`World::snapshot_walls`]: solver-independent records for analysis and output.
+//! - [`EnergyLedger`]: kinetic, rotational, strain, gravity, dissipated and boundary work.
+//! - [`scene`]: the generic TOML scene of `shear simulate`.
+//!
+//! Physics: translation by Newton's law with gravity; rotation of clumps by Euler's equations in
+//! the principal frame, integrated by the symplectic splitting of Dullweber, Leimkuhler &
+//! McLachlan (1997), which keeps the angular momentum of a free body exactly; PFC3D local
+//! damping; contact laws from `ballast-contact`.
+//!
+//! Determinism: every parallel loop writes to its own slot and every sum runs in a fixed order
+//! over fixed-size chunks, so results are bit-identical for any thread count and run to run.
+
+mod accumulate;
+mod bodies;
+mod contacts;
+mod energy;
+mod error;
+mod integrate;
+pub mod scene;
+mod snapshot;
+pub mod timestep;
+mod walls;
+mod world;
+
+pub use bodies::{Bodies, BodyDef, BodyShape, Spheres};
+pub use energy::EnergyLedger;
+pub use error::SolverError;
+pub use walls::{Wall, WallDef};
+pub use world::{World, WorldBuilder};

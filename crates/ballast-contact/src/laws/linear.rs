@@ -1,0 +1,142 @@
+//! The linear contact law of PFC3D ("linear" model, Itasca PFC 5 manual, linear model section).
+//!
+//! - Normal: F_n = k_n·δ, plus the normal dashpot −c_n·v_n (dashpot mode 0: the total may
+//!   briefly pull at separation, which keeps the closed-form restitution
+//!   e = exp(−πζ/√(1−ζ²)) exact).
+//! - Shear: incremental, F_s ← rot(F_s) − k_s·v_t·Δt, the old force first rotated into the
+//!   current contact plane with its magnitude kept; slip when |F_s| > μ·F_n (spring part), then
+//!   |F_s| = μ·F_n.
+//! - Dashpots: c = 2ζ·√(m_eff·k) on normal and shear; the total shear force (spring plus dashpot)
+//!   never exceeds μ·F_n.
+
+use super::{ContactForce, ContactHistory, ContactKinematics, ContactLaw, PairParameters};
+
+/// PFC3D linear law (stateless; the shear force lives in [`ContactHistory`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LinearLaw;
+
+impl ContactLaw for LinearLaw {
+    #[inline]
+    fn force(
+        &self,
+        p: &PairParameters,
+        k: &ContactKinematics,
+        h: &mut ContactHistory,
+    ) -> ContactForce {
+        let n = k.normal;
+        let fn_spring = p.kn_n_m * k.depth_m;
+        let limit = p.friction * fn_spring;
+
+        // Rotate the stored shear force into the current tangent plane, keeping its magnitude.
+        let old = h.shear_force_n;
+        let old_mag2 = old.norm_squared();
+        let mut fs = old - n * old.dot(&n);
+        if old_mag2 > 0.0 {
+            let m2 = fs.norm_squared();
+            if m2 > 0.0 {
+                fs *= (old_mag2 / m2).sqrt();
+            }
+        }
+        let vn = k.relative_velocity_m_s.dot(&n);
+        let vt = k.relative_velocity_m_s - n * vn;
+        fs -= vt * (p.ks_n_m * k.dt_s);
+
+        let mut out = ContactForce::default();
+        let fs_mag = fs.norm();
+        if fs_mag > limit {
+            // Coulomb slip: the excess spring stretch is slip, dissipated at the limit force.
+            out.friction_dissipated_j = if p.ks_n_m > 0.0 {
+                limit * (fs_mag - limit) / p.ks_n_m
+            } else {
+                0.0
+            };
+            fs = if fs_mag > 0.0 {
+                fs * (limit / fs_mag)
+            } else {
+                fs
+            };
+        }
+        h.shear_force_n = fs;
+
+        let (mut fdn, mut fds) = (0.0, ballast_core::Vec3::zeros());
+        if p.damping_ratio > 0.0 {
+            let two_zeta = 2.0 * p.damping_ratio;
+            fdn = -two_zeta * (k.effective_mass_kg * p.kn_n_m).sqrt() * vn;
+            fds = -vt * (two_zeta * (k.effective_mass_kg * p.ks_n_m).sqrt());
+            let total = fs + fds;
+            let tm = total.norm();
+            if tm > limit {
+                fds = total * (limit / tm) - fs;
+            }
+            out.damping_force_on_j_n = n * fdn + fds;
+        }
+        let fn_total = fn_spring + fdn;
+        out.normal_force_n = fn_total;
+        out.force_on_j_n = n * fn_total + fs + fds;
+        out
+    }
+
+    fn strain_energy_j(&self, p: &PairParameters, depth_m: f64, h: &ContactHistory) -> f64 {
+        let shear = if p.ks_n_m > 0.0 {
+            0.5 * h.shear_force_n.norm_squared() / p.ks_n_m
+        } else {
+            0.0
+        };
+        0.5 * p.kn_n_m * depth_m * depth_m + shear
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ballast_core::Vec3;
+
+    fn pair(mu: f64, zeta: f64) -> PairParameters {
+        PairParameters {
+            kn_n_m: 1e6,
+            ks_n_m: 5e5,
+            friction: mu,
+            damping_ratio: zeta,
+        }
+    }
+    fn kin(v: Vec3) -> ContactKinematics {
+        ContactKinematics {
+            normal: Vec3::z(),
+            depth_m: 1e-4,
+            relative_velocity_m_s: v,
+            relative_angular_velocity_rad_s: Vec3::zeros(),
+            effective_mass_kg: 0.01,
+            dt_s: 1e-5,
+        }
+    }
+
+    #[test]
+    fn normal_force_is_k_delta_and_shear_accumulates_then_slips() {
+        let law = LinearLaw;
+        let p = pair(0.5, 0.0);
+        let mut h = ContactHistory::default();
+        let f = law.force(&p, &kin(Vec3::new(0.1, 0.0, 0.0)), &mut h);
+        assert!((f.normal_force_n - 100.0).abs() < 1e-9);
+        // one increment: −ks·v·dt = −0.5 N on j (opposes j's motion)
+        assert!((f.force_on_j_n.x + 0.5).abs() < 1e-12);
+        for _ in 0..1000 {
+            law.force(&p, &kin(Vec3::new(0.1, 0.0, 0.0)), &mut h);
+        }
+        // capped at μ·Fn = 50 N
+        assert!((h.shear_force_n.norm() - 50.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn damped_total_shear_never_exceeds_coulomb() {
+        let law = LinearLaw;
+        let p = pair(0.3, 0.8);
+        let mut h = ContactHistory::default();
+        for _ in 0..50 {
+            let f = law.force(&p, &kin(Vec3::new(3.0, 1.0, -0.2)), &mut h);
+            let t = f.force_on_j_n - Vec3::z() * f.force_on_j_n.z;
+            assert!(t.norm() <= 0.3 * 100.0 * (1.0 + 1e-12));
+            // a dashpot opposes the relative motion
+            assert!(f.damping_force_on_j_n.dot(&Vec3::new(3.0, 1.0, -0.2)) <= 0.0);
+        }
+    }
+}

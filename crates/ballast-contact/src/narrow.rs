@@ -1,0 +1,175 @@
+//! Narrow phase: exact overlap of spheres with spheres and walls.
+
+use ballast_core::Vec3;
+use serde::{Deserialize, Serialize};
+
+/// An overlap: `depth_m > 0` means the two surfaces interpenetrate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Overlap {
+    /// Interpenetration depth δ, m.
+    pub depth_m: f64,
+    /// Unit normal from the first object to the second.
+    pub normal: Vec3,
+    /// Contact point (middle of the overlap along the normal), m.
+    pub point_m: Vec3,
+}
+
+/// Sphere–sphere overlap, `None` when the surfaces are apart. The contact point is
+/// `x1 + (r1 − δ/2)·n` (PFC3D convention).
+#[inline]
+pub fn sphere_sphere(x1: Vec3, r1: f64, x2: Vec3, r2: f64) -> Option<Overlap> {
+    let d = x2 - x1;
+    let dist2 = d.norm_squared();
+    let rsum = r1 + r2;
+    if dist2 >= rsum * rsum {
+        return None;
+    }
+    let dist = dist2.sqrt();
+    // Coincident centres have no defined normal; +z keeps the pair separable.
+    let normal = if dist > 0.0 { d / dist } else { Vec3::z() };
+    let depth = rsum - dist;
+    Some(Overlap {
+        depth_m: depth,
+        normal,
+        point_m: x1 + normal * (r1 - 0.5 * depth),
+    })
+}
+
+/// Wall geometry in the world.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum WallGeometry {
+    /// Infinite plane through `point` with unit `normal` pointing to the bodies' side.
+    Plane {
+        /// A point of the plane, m.
+        point: Vec3,
+        /// Unit normal toward the bodies.
+        normal: Vec3,
+    },
+    /// Finite rectangle (a two-sided plate): centre, unit normal, unit in-plane axis `u`,
+    /// half extents along `u` and `normal × u`.
+    Rectangle {
+        /// Centre, m.
+        center: Vec3,
+        /// Unit normal toward the bodies.
+        normal: Vec3,
+        /// Unit in-plane axis.
+        u: Vec3,
+        /// Half extents along `u` and `normal × u`, m.
+        half_extents: [f64; 2],
+    },
+}
+
+impl WallGeometry {
+    /// Move the wall by `d`.
+    pub fn translate(&mut self, d: Vec3) {
+        match self {
+            WallGeometry::Plane { point, .. } => *point += d,
+            WallGeometry::Rectangle { center, .. } => *center += d,
+        }
+    }
+
+    /// Reference point (plane point or rectangle centre).
+    pub fn point(&self) -> Vec3 {
+        match self {
+            WallGeometry::Plane { point, .. } => *point,
+            WallGeometry::Rectangle { center, .. } => *center,
+        }
+    }
+
+    /// Unit normal toward the bodies.
+    pub fn normal(&self) -> Vec3 {
+        match self {
+            WallGeometry::Plane { normal, .. } | WallGeometry::Rectangle { normal, .. } => *normal,
+        }
+    }
+
+    /// Distance from the sphere surface to the wall (negative = overlap), for candidate lists.
+    #[inline]
+    pub fn gap(&self, x: Vec3, r: f64) -> f64 {
+        match *self {
+            WallGeometry::Plane { point, normal } => (x - point).dot(&normal) - r,
+            WallGeometry::Rectangle { .. } => (x - self.closest_point(x)).norm() - r,
+        }
+    }
+
+    fn closest_point(&self, x: Vec3) -> Vec3 {
+        match *self {
+            WallGeometry::Plane { point, normal } => x - normal * (x - point).dot(&normal),
+            WallGeometry::Rectangle {
+                center,
+                normal,
+                u,
+                half_extents,
+            } => {
+                let v = normal.cross(&u);
+                let d = x - center;
+                let s = d.dot(&u).clamp(-half_extents[0], half_extents[0]);
+                let t = d.dot(&v).clamp(-half_extents[1], half_extents[1]);
+                center + u * s + v * t
+            }
+        }
+    }
+
+    /// Sphere–wall overlap; the normal points from the sphere to the wall.
+    #[inline]
+    pub fn overlap(&self, x: Vec3, r: f64) -> Option<Overlap> {
+        let (depth, normal) = match *self {
+            WallGeometry::Plane { point, normal } => (r - (x - point).dot(&normal), -normal),
+            WallGeometry::Rectangle { normal: wn, .. } => {
+                let q = self.closest_point(x);
+                let d = q - x;
+                let dist = d.norm();
+                if dist >= r {
+                    return None;
+                }
+                // Centre on the plate itself: push along the side the sphere came from.
+                let n = if dist > 1e-12 * r { d / dist } else { -wn };
+                (r - dist, n)
+            }
+        };
+        if depth <= 0.0 {
+            return None;
+        }
+        Some(Overlap {
+            depth_m: depth,
+            normal,
+            point_m: x + normal * (r - 0.5 * depth),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_pair_geometry() {
+        let o = sphere_sphere(Vec3::zeros(), 1.0, Vec3::new(1.5, 0.0, 0.0), 1.0).unwrap();
+        assert!((o.depth_m - 0.5).abs() < 1e-15);
+        assert_eq!(o.normal, Vec3::x());
+        assert!((o.point_m.x - 0.75).abs() < 1e-15);
+        assert!(sphere_sphere(Vec3::zeros(), 1.0, Vec3::new(2.0, 0.0, 0.0), 1.0).is_none());
+    }
+
+    #[test]
+    fn rectangle_edges_and_faces() {
+        let w = WallGeometry::Rectangle {
+            center: Vec3::zeros(),
+            normal: Vec3::z(),
+            u: Vec3::x(),
+            half_extents: [1.0, 0.5],
+        };
+        let o = w.overlap(Vec3::new(0.2, 0.1, 0.05), 0.1).unwrap();
+        assert!((o.depth_m - 0.05).abs() < 1e-12);
+        assert!((o.normal + Vec3::z()).norm() < 1e-12);
+        // beyond the edge along u: contact with the edge line
+        let o = w.overlap(Vec3::new(1.05, 0.0, 0.0), 0.1).unwrap();
+        assert!((o.normal + Vec3::x()).norm() < 1e-12 && (o.depth_m - 0.05).abs() < 1e-12);
+        assert!(w.overlap(Vec3::new(1.2, 0.0, 0.0), 0.1).is_none());
+        let p = WallGeometry::Plane {
+            point: Vec3::zeros(),
+            normal: Vec3::z(),
+        };
+        assert!((p.gap(Vec3::new(5.0, 3.0, 0.3), 0.1) - 0.2).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,100 @@
+//! The critical time step of central differences.
+//!
+//! For one body on one spring the scheme is stable for Δt < 2/ω, ω = √(k/m), and a dashpot of
+//! ratio ζ lowers the limit to (2/ω)(√(1+ζ²) − ζ). A contact force off the centre of mass
+//! also turns the body: the point it acts on then has the effective mass
+//! 1/m_eff = 1/m + ℓ²/I_min (ℓ the lever arm: a sphere's radius, a clump's farthest sphere
+//! surface from its centre of mass). The estimate is the smallest over bodies of
+//! (2/ω)(√(1+ζ²) − ζ) with ω² = k/m and ω² = k/m_eff, k the largest pair stiffness (normal or
+//! shear) and ζ the largest damping ratio the body can meet. For a sphere the rotational
+//! branch gives 2·√(m/(3.5k)) ≈ 1.07·√(m/k). A packed body feels several springs at once, so
+//! runs use a fraction of it (`safety_factor`, 0.2 is the usual choice); a step of one fifth
+//! of 2·√(m/k) for the lightest body is always accepted.
+
+use ballast_contact::PairParameters;
+use ballast_core::Material;
+
+use crate::{Bodies, SolverError, Spheres};
+
+/// How the step is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TimeStep {
+    /// A fixed step, s; refused when above the critical estimate.
+    Fixed(f64),
+    /// This fraction of the critical estimate.
+    SafetyFactor(f64),
+}
+
+/// Largest normal or shear pair stiffness, and largest damping ratio, material `m` can meet
+/// among `used` materials.
+pub fn largest_pair_stiffness(materials: &[Material], used: &[bool], m: usize) -> (f64, f64) {
+    materials
+        .iter()
+        .zip(used)
+        .filter(|(_, &u)| u)
+        .fold((0.0, 0.0), |(k, z), (other, _)| {
+            let p = PairParameters::combine(&materials[m], other);
+            (k.max(p.kn_n_m.max(p.ks_n_m)), z.max(p.damping_ratio))
+        })
+}
+
+/// Critical time step estimate, s (infinite when nothing can touch).
+pub fn critical_time_step(
+    bodies: &Bodies,
+    spheres: &Spheres,
+    materials: &[Material],
+    used: &[bool],
+) -> f64 {
+    let kmax: Vec<(f64, f64)> = (0..materials.len())
+        .map(|m| largest_pair_stiffness(materials, used, m))
+        .collect();
+    let mut dt = f64::INFINITY;
+    for b in 0..bodies.len() {
+        let (k, zeta) = kmax[bodies.material[b] as usize];
+        if k <= 0.0 {
+            continue;
+        }
+        let m = bodies.mass[b];
+        let (first, count) = bodies.spheres[b];
+        let lever = (first..first + count)
+            .map(|s| spheres.offset[s as usize].norm() + spheres.radius[s as usize])
+            .fold(0.0, f64::max);
+        let inv_m_eff = 1.0 / m + lever * lever / bodies.inertia[b].min();
+        let omega = (k * inv_m_eff).sqrt();
+        dt = dt.min(2.0 / omega * ((1.0 + zeta * zeta).sqrt() - zeta));
+    }
+    dt
+}
+
+/// Resolve the requested step against the critical estimate.
+pub fn resolve(request: TimeStep, critical_s: f64) -> Result<f64, SolverError> {
+    match request {
+        TimeStep::Fixed(dt) => {
+            if !(dt.is_finite() && dt > 0.0) {
+                return Err(SolverError::Setup(format!(
+                    "time_step_s must be > 0 (got {dt})"
+                )));
+            }
+            if dt > critical_s {
+                return Err(SolverError::TimeStepTooLarge {
+                    requested_s: dt,
+                    critical_s,
+                });
+            }
+            Ok(dt)
+        }
+        TimeStep::SafetyFactor(f) => {
+            if !(f > 0.0 && f <= 1.0) {
+                return Err(SolverError::Setup(format!(
+                    "safety_factor must be in (0, 1] (got {f})"
+                )));
+            }
+            if !critical_s.is_finite() {
+                return Err(SolverError::Setup(
+                    "safety_factor needs at least one body that can touch something; give time_step_s".into(),
+                ));
+            }
+            Ok(f * critical_s)
+        }
+    }
+}

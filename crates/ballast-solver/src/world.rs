@@ -1,0 +1,413 @@
+//! The world: bodies, spheres, walls and contacts, and the time step that advances them.
+
+use ballast_contact::broad_phase::BroadPhase;
+use ballast_contact::{Law, PairParameters};
+use ballast_core::{Material, Vec3};
+
+use crate::bodies::push_body;
+use crate::contacts::ContactSet;
+use crate::timestep::{critical_time_step, resolve, TimeStep};
+use crate::{Bodies, BodyDef, EnergyLedger, SolverError, Spheres, Wall, WallDef};
+
+/// Collects the set-up of a world, then checks it all at once in [`WorldBuilder::build`].
+#[derive(Debug, Clone)]
+pub struct WorldBuilder {
+    /// Materials, referred to by index.
+    pub materials: Vec<Material>,
+    /// Bodies in order (spheres first, then clumps, by convention of the scene files).
+    pub bodies: Vec<BodyDef>,
+    /// Walls in order.
+    pub walls: Vec<WallDef>,
+    /// m/s².
+    pub gravity_m_s2: Vec3,
+    /// PFC local damping coefficient α (0.7 is PFC's default for quasi-static work).
+    pub local_damping: f64,
+    /// Time step request.
+    pub time_step: TimeStep,
+    /// Verlet skin as a fraction of the smallest sphere radius.
+    pub skin_fraction: f64,
+    /// Law per material pair (default: linear for all).
+    pub laws: Vec<((usize, usize), Law)>,
+    /// Optional domain box: a body leaving it stops the run.
+    pub domain_m: Option<(Vec3, Vec3)>,
+    /// Largest overlap allowed, as a fraction of the smaller radius, before the run stops.
+    pub max_overlap_fraction: f64,
+}
+
+impl Default for WorldBuilder {
+    fn default() -> Self {
+        Self {
+            materials: Vec::new(),
+            bodies: Vec::new(),
+            walls: Vec::new(),
+            gravity_m_s2: Vec3::zeros(),
+            local_damping: 0.0,
+            time_step: TimeStep::SafetyFactor(0.2),
+            skin_fraction: 0.5,
+            laws: Vec::new(),
+            domain_m: None,
+            max_overlap_fraction: 0.5,
+        }
+    }
+}
+
+impl WorldBuilder {
+    /// Add a material; returns its index.
+    pub fn material(&mut self, m: Material) -> usize {
+        self.materials.push(m);
+        self.materials.len() - 1
+    }
+
+    /// Check everything and build the world.
+    pub fn build(&self) -> Result<World, SolverError> {
+        for m in &self.materials {
+            m.validate()
+                .map_err(|e| SolverError::Setup(e.to_string()))?;
+        }
+        if !(0.0..1.0).contains(&self.local_damping) {
+            return Err(SolverError::Setup(format!(
+                "local_damping must be in [0, 1) (got {})",
+                self.local_damping
+            )));
+        }
+        if self.gravity_m_s2.iter().any(|g| !g.is_finite()) {
+            return Err(SolverError::Setup("gravity_m_s2 is not finite".into()));
+        }
+        let nm = self.materials.len();
+        let mut bodies = Bodies::default();
+        let mut spheres = Spheres::default();
+        let mut used = vec![false; nm];
+        for (k, def) in self.bodies.iter().enumerate() {
+            let mat = self.materials.get(def.material).ok_or_else(|| {
+                SolverError::Setup(format!(
+                    "body {k}: material index {} does not exist",
+                    def.material
+                ))
+            })?;
+            used[def.material] = true;
+            push_body(&mut bodies, &mut spheres, def, mat.density_kg_m3, k)?;
+        }
+        let mut walls = Vec::with_capacity(self.walls.len());
+        for (k, w) in self.walls.iter().enumerate() {
+            if w.material >= nm {
+                return Err(SolverError::Setup(format!(
+                    "wall {k}: material index {} does not exist",
+                    w.material
+                )));
+            }
+            used[w.material] = true;
+            check_wall(k, w)?;
+            walls.push(Wall::new(w));
+        }
+        let mut pair_params = Vec::with_capacity(nm * nm);
+        for a in &self.materials {
+            for b in &self.materials {
+                pair_params.push(PairParameters::combine(a, b));
+            }
+        }
+        let mut laws = vec![Law::Linear; nm * nm];
+        for &((a, b), law) in &self.laws {
+            if a >= nm || b >= nm {
+                return Err(SolverError::Setup(format!(
+                    "law for material pair ({a}, {b}): no such material"
+                )));
+            }
+            laws[a * nm + b] = law;
+            laws[b * nm + a] = law;
+        }
+        let critical = critical_time_step(&bodies, &spheres, &self.materials, &used);
+        let dt = resolve(self.time_step, critical)?;
+        let r_min = spheres.radius.iter().copied().fold(f64::INFINITY, f64::min);
+        let skin = if r_min.is_finite() {
+            self.skin_fraction * r_min
+        } else {
+            0.0
+        };
+        let mut world = World {
+            bodies,
+            spheres,
+            walls,
+            materials: self.materials.clone(),
+            pair_params,
+            laws,
+            gravity_m_s2: self.gravity_m_s2,
+            local_damping: self.local_damping,
+            dt_s: dt,
+            critical_dt_s: critical,
+            step: 0,
+            time_s: 0.0,
+            skin_m: skin,
+            broad: BroadPhase::new(skin),
+            contacts: ContactSet::default(),
+            ledger: EnergyLedger::default(),
+            domain_m: self.domain_m,
+            max_overlap_fraction: self.max_overlap_fraction,
+            scratch: Scratch::default(),
+        };
+        world.update_sphere_positions();
+        world.update_contact_lists(true);
+        Ok(world)
+    }
+}
+
+fn check_wall(k: usize, w: &WallDef) -> Result<(), SolverError> {
+    use ballast_contact::WallGeometry;
+    let bad = |m: &str| Err(SolverError::Setup(format!("wall {k}: {m}")));
+    let unit = |v: Vec3| (v.norm() - 1.0).abs() < 1e-9;
+    match w.geometry {
+        WallGeometry::Plane { normal, .. } if !unit(normal) => bad("normal must be a unit vector"),
+        WallGeometry::Rectangle {
+            normal,
+            u,
+            half_extents,
+            ..
+        } => {
+            if !unit(normal) || !unit(u) {
+                bad("normal and u_axis must be unit vectors")
+            } else if normal.dot(&u).abs() > 1e-9 {
+                bad("u_axis must lie in the plane (perpendicular to normal)")
+            } else if !(half_extents[0] > 0.0 && half_extents[1] > 0.0) {
+                bad("half_extents_m must be > 0")
+            } else {
+                Ok(())
+            }
+        }
+        _ => Ok(()),
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    pub chunk_stats: Vec<crate::accumulate::ChunkStats>,
+    pub body_values: Vec<f64>,
+    pub partial: Vec<f64>,
+    /// Dashpot force and torque on each body this step.
+    pub damp: Vec<(Vec3, Vec3)>,
+}
+
+/// The DEM world. Fields are public for research code that inspects state; change them only
+/// between steps.
+#[derive(Debug)]
+pub struct World {
+    /// All bodies.
+    pub bodies: Bodies,
+    /// All spheres.
+    pub spheres: Spheres,
+    /// All walls.
+    pub walls: Vec<Wall>,
+    /// Materials by index.
+    pub materials: Vec<Material>,
+    pub(crate) pair_params: Vec<PairParameters>,
+    pub(crate) laws: Vec<Law>,
+    /// m/s².
+    pub gravity_m_s2: Vec3,
+    /// PFC local damping α.
+    pub local_damping: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Critical time step estimate at build, s.
+    pub critical_dt_s: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// Verlet skin, m.
+    pub skin_m: f64,
+    pub(crate) broad: BroadPhase,
+    pub(crate) contacts: ContactSet,
+    pub(crate) ledger: EnergyLedger,
+    /// Domain box, if any.
+    pub domain_m: Option<(Vec3, Vec3)>,
+    /// Overlap limit as a fraction of the smaller radius.
+    pub max_overlap_fraction: f64,
+    pub(crate) scratch: Scratch,
+}
+
+impl World {
+    /// Advance one step. On error the state is left as it was at the failing step.
+    pub fn step(&mut self) -> Result<(), SolverError> {
+        self.update_sphere_positions();
+        self.update_contact_lists(false);
+        self.compute_contact_forces()?;
+        self.accumulate_forces();
+        self.integrate()?;
+        self.move_walls();
+        self.step += 1;
+        self.time_s += self.dt_s;
+        Ok(())
+    }
+
+    /// Pair constants of materials `a` and `b`.
+    pub fn pair_parameters(&self, a: usize, b: usize) -> PairParameters {
+        self.pair_params[a * self.materials.len() + b]
+    }
+
+    /// Change the time step (e.g. after density scaling); checked against the critical step.
+    pub fn set_time_step(&mut self, request: TimeStep) -> Result<(), SolverError> {
+        self.dt_s = resolve(request, self.critical_dt_s)?;
+        Ok(())
+    }
+
+    /// Number of candidate sphere pairs in the neighbour list.
+    pub fn candidate_pairs(&self) -> usize {
+        self.contacts.pairs.len()
+    }
+
+    /// Number of neighbour-list rebuilds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.broad.rebuilds()
+    }
+
+    /// Force a neighbour-list rebuild at the next step (after moving bodies by hand).
+    pub fn invalidate_contact_lists(&mut self) {
+        self.update_sphere_positions();
+        self.update_contact_lists(true);
+    }
+
+    /// World centres of the spheres from the bodies' state.
+    pub(crate) fn update_sphere_positions(&mut self) {
+        use rayon::prelude::*;
+        let b = &self.bodies;
+        let s = &mut self.spheres;
+        s.pos
+            .par_iter_mut()
+            .with_min_len(4096)
+            .zip(s.body.par_iter().zip(s.offset.par_iter()))
+            .for_each(|(p, (&body, off))| {
+                let body = body as usize;
+                let x = if b.isotropic[body] {
+                    b.pos[body]
+                } else {
+                    b.pos[body] + b.q_wp[body] * off
+                };
+                *p = x.into();
+            });
+    }
+
+    pub(crate) fn update_contact_lists(&mut self, force: bool) {
+        let half_skin = 0.5 * self.skin_m;
+        let walls_moved = self
+            .walls
+            .iter()
+            .any(|w| w.moved_since_build_m.norm() > half_skin);
+        let rebuilt = self.broad.update(
+            &self.spheres.pos,
+            &self.spheres.radius,
+            &self.spheres.body,
+            force || walls_moved,
+        );
+        if rebuilt {
+            self.contacts.adopt_pairs(self.broad.pairs());
+            self.contacts.rebuild_wall_pairs(
+                &self.spheres.pos,
+                &self.spheres.radius,
+                &self.walls,
+                self.skin_m,
+            );
+            self.contacts
+                .rebuild_incidence(&self.spheres.body, self.bodies.len());
+            for w in &mut self.walls {
+                w.moved_since_build_m = Vec3::zeros();
+            }
+        }
+    }
+
+    fn move_walls(&mut self) {
+        let dt = self.dt_s;
+        for w in &mut self.walls {
+            let d = w.velocity_m_s * dt;
+            // Work done on the bodies: their force on the wall is force_n, the wall's on them −force_n.
+            self.ledger.boundary_work_j += -w.force_n.dot(&d);
+            w.geometry.translate(d);
+            w.moved_since_build_m += d;
+        }
+    }
+
+    /// The energy ledger now (strain energy from the last force evaluation).
+    pub fn energy(&self) -> EnergyLedger {
+        let mut e = self.ledger;
+        let b = &self.bodies;
+        let (mut kin, mut rot, mut grav) = (0.0, 0.0, 0.0);
+        // Everything at the time of the last force evaluation, t_n: positions x_n = x_{n+1} − v Δt,
+        // velocities v_n = v_{n+1/2} − F_n Δt/(2m), so strain, gravity and motion agree in time.
+        let dt = if self.step > 0 { self.dt_s } else { 0.0 };
+        for k in 0..b.len() {
+            let m = b.mass[k];
+            let (v, x) = (b.vel[k], b.pos[k] - b.vel[k] * dt);
+            let v = if b.fixed[k] {
+                v
+            } else {
+                v - b.applied_force[k] * (0.5 * dt / m)
+            };
+            kin += 0.5 * m * v.norm_squared();
+            let tb = b.q_wp[k]
+                .inverse_transform_vector(&b.applied_torque[k])
+                .component_div(&b.inertia[k]);
+            let wb = b.q_wp[k].inverse_transform_vector(&b.omega[k])
+                - if b.fixed[k] {
+                    Vec3::zeros()
+                } else {
+                    tb * (0.5 * dt)
+                };
+            rot += 0.5 * wb.component_mul(&b.inertia[k]).dot(&wb);
+            grav -= m * self.gravity_m_s2.dot(&x);
+        }
+        let mut strain = 0.0;
+        let nm = self.materials.len();
+        for (k, out) in self.contacts.out.iter().enumerate() {
+            if out.active {
+                let (a, c) = self.contacts.pairs[k];
+                let idx = self.spheres.material[a as usize] as usize * nm
+                    + self.spheres.material[c as usize] as usize;
+                strain += self.laws[idx].strain_energy_j(
+                    &self.pair_params[idx],
+                    out.depth,
+                    &self.contacts.hist[k],
+                );
+            }
+        }
+        for (k, out) in self.contacts.wall_out.iter().enumerate() {
+            if out.active {
+                let (s, w) = self.contacts.wall_pairs[k];
+                let idx = self.spheres.material[s as usize] as usize * nm
+                    + self.walls[w as usize].material as usize;
+                strain += self.laws[idx].strain_energy_j(
+                    &self.pair_params[idx],
+                    out.depth,
+                    &self.contacts.wall_hist[k],
+                );
+            }
+        }
+        e.kinetic_j = kin;
+        e.rotational_j = rot;
+        e.gravity_j = grav;
+        e.strain_j = strain;
+        e
+    }
+}
+
+impl World {
+    /// PFC's equilibrium measure: mean unbalanced force on the free bodies over the mean
+    /// contact force magnitude (body–body and body–wall) at the last step. A packing is
+    /// usually called settled below 1e-3…1e-5.
+    pub fn unbalanced_force_ratio(&self) -> f64 {
+        let b = &self.bodies;
+        let (mut unbalanced, mut free) = (0.0, 0usize);
+        for k in 0..b.len() {
+            if !b.fixed[k] {
+                unbalanced += b.force[k].norm();
+                free += 1;
+            }
+        }
+        let c = &self.contacts;
+        let (mut total, mut n) = (0.0, 0usize);
+        for o in c.out.iter().chain(c.wall_out.iter()).filter(|o| o.active) {
+            total += o.force.norm();
+            n += 1;
+        }
+        if n == 0 || free == 0 {
+            return f64::INFINITY;
+        }
+        (unbalanced / free as f64) / (total / n as f64)
+    }
+}
