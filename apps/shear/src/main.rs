@@ -3,7 +3,9 @@
 use clap::{Parser, Subcommand};
 
 mod analyze;
+mod bench;
 mod progress;
+mod run;
 mod simulate;
 
 #[derive(Debug, Parser)]
@@ -19,16 +21,22 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run a lab test (direct shear); with no scene, the built-in quick test (about a minute).
+    Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
     /// Micromechanics and curve analysis of saved states and runs.
     Analyze(analyze::AnalyzeArgs),
+    /// Kernel speed on standard beds (sphere-steps per second).
+    Bench(bench::BenchArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Run(a) => run::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Analyze(a) => analyze::run(a),
     };
     if let Err(e) = result {
