@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod bench;
+mod outputs;
 mod progress;
 mod run;
 mod simulate;
@@ -25,6 +26,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
+    /// Continue a `simulate` run from a checkpoint, bit-identical to the uninterrupted run.
+    Resume(simulate::ResumeArgs),
     /// Micromechanics and curve analysis of saved states and runs.
     Analyze(analyze::AnalyzeArgs),
     /// Kernel speed on standard beds (sphere-steps per second).
@@ -36,6 +39,7 @@ fn main() {
     let result = match cli.command {
         Command::Run(a) => run::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Resume(a) => simulate::resume(a),
         Command::Bench(a) => bench::run(a),
         Command::Analyze(a) => analyze::run(a),
     };

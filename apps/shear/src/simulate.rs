@@ -1,106 +1,123 @@
-//! `shear simulate SCENE.toml --out DIR`: run a generic scene and write its trace, wall forces
-//! and energy ledger.
+//! `shear simulate SCENE.toml --out DIR` and `shear resume CKPT --out DIR`: run a generic
+//! scene and write its trace, wall forces and energy ledger; optionally an MCAP recording,
+//! ParaView files and restartable checkpoints.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use ballast_core::units::Num;
+use ballast_io::{read_checkpoint, write_checkpoint, Frame, McapRecorder, VtkWriter};
 use ballast_solver::scene::Scene;
-use ballast_solver::World;
+use ballast_solver::{World, WorldState};
 use clap::Args;
+use serde::{Deserialize, Serialize};
 
+use crate::outputs::{frame_of, CsvFile};
 use crate::progress::{Progress, StopFlag};
+
+/// Options shared by `simulate` and `resume`.
+#[derive(Debug, Args, Clone, Default)]
+pub struct OutputOptions {
+    /// Output directory (created).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Record an MCAP file (Foxglove: spheres, force chains, walls, energy channels).
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Write ParaView files (.vtp per output step and .pvd series) to this directory.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Write a restartable checkpoint every this many steps (DIR/checkpoints/step_N.ckpt).
+    #[arg(long)]
+    pub checkpoint_every: Option<u64>,
+}
 
 /// Arguments of `shear simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Scene file (TOML).
     pub scene: PathBuf,
-    /// Output directory (created).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[command(flatten)]
+    pub output: OutputOptions,
 }
 
-/// Flushed CSV file: a killed run leaves complete rows.
-pub struct CsvFile {
-    path: PathBuf,
-    w: std::io::BufWriter<std::fs::File>,
+/// Arguments of `shear resume`.
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// A checkpoint written by `--checkpoint-every`.
+    pub checkpoint: PathBuf,
+    #[command(flatten)]
+    pub output: OutputOptions,
 }
 
-impl CsvFile {
-    /// Create with a header line.
-    pub fn create(path: &Path, header: &str) -> Result<Self, String> {
-        let f = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut s = Self {
-            path: path.to_path_buf(),
-            w: std::io::BufWriter::new(f),
-        };
-        s.line(header)?;
-        Ok(s)
-    }
-    /// Append one line.
-    pub fn line(&mut self, text: &str) -> Result<(), String> {
-        writeln!(self.w, "{text}").map_err(|e| format!("{}: {e}", self.path.display()))
-    }
-    /// Flush to disk.
-    pub fn flush(&mut self) -> Result<(), String> {
-        self.w
-            .flush()
-            .map_err(|e| format!("{}: {e}", self.path.display()))
-    }
+/// What a `simulate` checkpoint holds: the world and where the run is going.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct SimulateCheckpoint {
+    steps_total: u64,
+    output_every: u64,
+    world: WorldState,
 }
 
-/// The three output files of a simulation.
-pub struct SimulationOutputs {
+const TRACE_HEADER: &str =
+    "step,time_s,body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s";
+const WALLS_HEADER: &str = "step,time_s,wall,fx_n,fy_n,fz_n";
+const ENERGY_HEADER: &str = "step,time_s,kinetic_j,rotational_j,strain_j,gravity_j,damping_dissipated_j,friction_dissipated_j,boundary_work_j";
+
+/// The output files of a simulation.
+struct SimulationOutputs {
     trace: CsvFile,
     walls: CsvFile,
     energy: CsvFile,
+    record: Option<McapRecorder>,
+    vtk: Option<VtkWriter>,
+    frame: Frame,
 }
 
 impl SimulationOutputs {
-    /// Create the files in `dir`.
-    pub fn create(dir: &Path) -> Result<Self, String> {
+    /// Create the files; when `resume_after` is given, keep the rows of existing files up to
+    /// that step and continue them.
+    fn open(opt: &OutputOptions, resume_after: Option<u64>) -> Result<Self, String> {
+        let dir = &opt.out;
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let open = |name: &str, header: &str| match resume_after {
+            Some(step) => CsvFile::continue_after(&dir.join(name), header, step),
+            None => CsvFile::create(&dir.join(name), header),
+        };
+        let record = match &opt.record {
+            Some(p) => Some(McapRecorder::create(p).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        let vtk = match &opt.vtk {
+            Some(p) => Some(VtkWriter::new(p).map_err(|e| e.to_string())?),
+            None => None,
+        };
         Ok(Self {
-            trace: CsvFile::create(
-                &dir.join("trace.csv"),
-                "step,time_s,body,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s",
-            )?,
-            walls: CsvFile::create(&dir.join("walls.csv"), "step,time_s,wall,fx_n,fy_n,fz_n")?,
-            energy: CsvFile::create(
-                &dir.join("energy.csv"),
-                "step,time_s,kinetic_j,rotational_j,strain_j,gravity_j,damping_dissipated_j,friction_dissipated_j,boundary_work_j",
-            )?,
+            trace: open("trace.csv", TRACE_HEADER)?,
+            walls: open("walls.csv", WALLS_HEADER)?,
+            energy: open("energy.csv", ENERGY_HEADER)?,
+            record,
+            vtk,
+            frame: Frame::default(),
         })
     }
 
-    /// Write one output step of `world` (numbers in shortest round-trip form: bit-exact).
-    pub fn write(&mut self, world: &World) -> Result<(), String> {
+    /// Write one output step (numbers in shortest round-trip form: bit-exact).
+    fn write(&mut self, world: &World) -> Result<(), String> {
         let (step, t) = (world.step, world.time_s);
         let b = &world.bodies;
         for k in 0..b.len() {
             let (x, v, w, q) = (b.pos[k], b.vel[k], b.omega[k], b.orientation(k));
             let mut row = format!("{step},{},{k}", Num(t));
-            for c in [
-                x.x, x.y, x.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z,
-            ] {
+            for c in [x.x, x.y, x.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z] {
                 row.push_str(&format!(",{}", Num(c)));
             }
             self.trace.line(&row)?;
         }
         for (k, wall) in world.walls.iter().enumerate() {
             let f = wall.force_n;
-            self.walls.line(&format!(
-                "{step},{},{k},{},{},{}",
-                Num(t),
-                Num(f.x),
-                Num(f.y),
-                Num(f.z)
-            ))?;
+            self.walls.line(&format!("{step},{},{k},{},{},{}", Num(t), Num(f.x), Num(f.y), Num(f.z)))?;
         }
         let e = world.energy();
-        let mut row = format!("{step},{}", Num(t));
-        for c in [
+        let values = [
             e.kinetic_j,
             e.rotational_j,
             e.strain_j,
@@ -108,27 +125,47 @@ impl SimulationOutputs {
             e.damping_dissipated_j,
             e.friction_dissipated_j,
             e.boundary_work_j,
-        ] {
+        ];
+        let mut row = format!("{step},{}", Num(t));
+        for c in values {
             row.push_str(&format!(",{}", Num(c)));
         }
         self.energy.line(&row)?;
         self.trace.flush()?;
         self.walls.flush()?;
-        self.energy.flush()
+        self.energy.flush()?;
+        if self.record.is_some() || self.vtk.is_some() {
+            frame_of(world, &mut self.frame);
+            for (name, v) in ENERGY_HEADER.split(',').skip(2).zip(values) {
+                self.frame.set_scalar(name, v);
+            }
+            if let Some(r) = &mut self.record {
+                r.write_frame(&self.frame).map_err(|e| e.to_string())?;
+            }
+            if let Some(v) = &mut self.vtk {
+                v.write_frame(&self.frame).map_err(|e| e.to_string())?;
+            }
+        }
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<(), String> {
+        if let Some(r) = &mut self.record {
+            r.finish().map_err(|e| e.to_string())?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.finish().map_err(|e| e.to_string())?;
+        }
+        Ok(())
     }
 }
 
 /// Run `shear simulate`.
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let scene = Scene::from_file(&args.scene).map_err(|e| e.to_string())?;
-    let builder = scene
-        .to_builder()
-        .map_err(|e| format!("{}: {e}", args.scene.display()))?;
-    let mut world = builder
-        .build()
-        .map_err(|e| format!("{}: {e}", args.scene.display()))?;
+    let builder = scene.to_builder().map_err(|e| format!("{}: {e}", args.scene.display()))?;
+    let world = builder.build().map_err(|e| format!("{}: {e}", args.scene.display()))?;
     let steps = (scene.simulation.duration_s / world.dt_s).ceil() as u64;
-    let every = scene.simulation.output_every_steps;
     eprintln!(
         "{} bodies, {} spheres, {} walls; time step {:e} s (critical estimate {:e} s); {steps} steps",
         world.bodies.len(),
@@ -137,40 +174,70 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         world.dt_s,
         world.critical_dt_s
     );
-    let mut out = SimulationOutputs::create(&args.out)?;
+    let mut out = SimulationOutputs::open(&args.output, None)?;
     out.write(&world)?;
+    drive(world, steps, scene.simulation.output_every_steps, &args.output, out)
+}
+
+/// Run `shear resume`.
+pub fn resume(args: ResumeArgs) -> Result<(), String> {
+    let ckpt: SimulateCheckpoint = read_checkpoint(&args.checkpoint).map_err(|e| e.to_string())?;
+    let world = World::from_state(ckpt.world);
+    eprintln!("resuming at step {} of {} (t = {:e} s)", world.step, ckpt.steps_total, world.time_s);
+    let out = SimulationOutputs::open(&args.output, Some(world.step))?;
+    drive(world, ckpt.steps_total, ckpt.output_every, &args.output, out)
+}
+
+fn drive(
+    mut world: World,
+    steps: u64,
+    every: u64,
+    opt: &OutputOptions,
+    mut out: SimulationOutputs,
+) -> Result<(), String> {
     let stop = StopFlag::install();
     let progress = Progress::new(steps, "simulate");
+    progress.set(world.step);
     let started = std::time::Instant::now();
-    while world.step < steps {
+    let first = world.step;
+    let result = loop {
+        if world.step >= steps {
+            break Ok(());
+        }
         if stop.requested() {
-            progress.finish();
-            eprintln!(
-                "stopped by Ctrl-C at step {}; outputs in {} are complete up to there",
-                world.step,
-                args.out.display()
-            );
-            return Ok(());
+            eprintln!("stopped by Ctrl-C at step {}; outputs are complete up to there", world.step);
+            break Ok(());
         }
         if let Err(e) = world.step() {
-            progress.finish();
-            out.write(&world)?;
-            return Err(format!(
-                "{e}\noutputs up to the failure are in {}",
-                args.out.display()
-            ));
+            let _ = out.write(&world);
+            break Err(format!("{e}\noutputs up to the failure are in {}", opt.out.display()));
         }
         if world.step % every == 0 || world.step == steps {
             out.write(&world)?;
             progress.set(world.step);
         }
-    }
+        if let Some(n) = opt.checkpoint_every {
+            if n > 0 && world.step % n == 0 {
+                save_checkpoint(&opt.out, &world, steps, every)?;
+            }
+        }
+    };
     progress.finish();
+    out.finish()?;
+    result?;
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
-        "done: {steps} steps in {secs:.2} s ({:.3e} sphere-steps/s); outputs in {}",
-        steps as f64 * world.spheres.len() as f64 / secs.max(1e-9),
-        args.out.display()
+        "done: {} steps in {secs:.2} s ({:.3e} sphere-steps/s); outputs in {}",
+        world.step - first,
+        (world.step - first) as f64 * world.spheres.len() as f64 / secs.max(1e-9),
+        opt.out.display()
     );
     Ok(())
+}
+
+fn save_checkpoint(dir: &Path, world: &World, steps_total: u64, output_every: u64) -> Result<(), String> {
+    let d = dir.join("checkpoints");
+    std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
+    let ckpt = SimulateCheckpoint { steps_total, output_every, world: world.save_state() };
+    write_checkpoint(d.join(format!("step_{}.ckpt", world.step)), &ckpt).map_err(|e| e.to_string())
 }

@@ -1,1 +1,21 @@
-//! ballast-boundary: Walls with prescribed motion, servo control and wall stress measurement.
+//! # ballast-boundary
+//!
+//! Walls with prescribed motion, servo control and wall stress measurement for the lab tests.
+//!
+//! - [`ShearBox`]: the two-half direct shear box made of rectangle walls (lower half moving at
+//!   a constant velocity, upper half fixed, a top plate), with the wall indices it owns and the
+//!   forces it measures ([`ShearBox::measure`] → [`BoxForces`]).
+//! - [`ServoPlate`]: a PFC-style servo that sets the top plate's velocity from the stress
+//!   error, with the gain bounded from the contact stiffness ([`servo_gain_bound`]).
+//! - [`stress`]: the contact-area correction and the shear-plane stresses of
+//!   Indraratna et al. (seed 001, Eq. 2–6).
+//!
+//! Frame: x = shear direction, z = up; the box spans x ∈ [0, L], y ∈ [0, B], z ∈ [0, H] at
+//! the start; the shear plane is z = H/2.
+
+mod servo;
+mod shear_box;
+pub mod stress;
+
+pub use servo::{servo_gain_bound, ServoPlate};
+pub use shear_box::{BoxForces, ShearBox, ShearBoxWalls};

@@ -194,3 +194,13 @@ mod tests {
         );
     }
 }
+
+impl ContactSet {
+    /// After deserialising: this step's outputs are not saved, so size them to the lists.
+    pub(crate) fn restore_outputs(&mut self) {
+        self.out.clear();
+        self.out.resize(self.pairs.len(), PairOut::default());
+        self.wall_out.clear();
+        self.wall_out.resize(self.wall_pairs.len(), PairOut::default());
+    }
+}

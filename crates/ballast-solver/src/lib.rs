@@ -10,6 +10,7 @@
 //!   [`World::snapshot_walls`]: solver-independent records for analysis and output.
 //! - [`EnergyLedger`]: kinetic, rotational, strain, gravity, dissipated and boundary work.
 //! - [`scene`]: the generic TOML scene of `shear simulate`.
+//! - [`World::save_state`] / [`World::from_state`]: a [`WorldState`] for bit-identical restarts.
 //!
 //! Physics: translation by Newton's law with gravity; rotation of clumps by Euler's equations in
 //! the principal frame, integrated by the symplectic splitting of Dullweber, Leimkuhler &
@@ -21,6 +22,7 @@
 
 mod accumulate;
 mod bodies;
+mod checkpoint;
 mod contacts;
 mod energy;
 mod error;
@@ -32,6 +34,7 @@ mod walls;
 mod world;
 
 pub use bodies::{Bodies, BodyDef, BodyShape, Spheres};
+pub use checkpoint::WorldState;
 pub use energy::EnergyLedger;
 pub use error::SolverError;
 pub use walls::{Wall, WallDef};
