@@ -224,6 +224,7 @@ fn drive(
     };
     progress.finish();
     out.finish()?;
+    write_state(&opt.out.join("states/end"), &world)?;
     result?;
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
@@ -233,6 +234,14 @@ fn drive(
         opt.out.display()
     );
     Ok(())
+}
+
+/// `bodies.csv` and `contacts.csv` of the final state, for `shear analyze`.
+fn write_state(dir: &Path, world: &World) -> Result<(), String> {
+    use ballast_core::snapshot::{write_bodies_csv, write_contacts_csv};
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    write_bodies_csv(&dir.join("bodies.csv"), &world.snapshot_bodies()).map_err(|e| e.to_string())?;
+    write_contacts_csv(&dir.join("contacts.csv"), &world.snapshot_contacts()).map_err(|e| e.to_string())
 }
 
 fn save_checkpoint(dir: &Path, world: &World, steps_total: u64, output_every: u64) -> Result<(), String> {

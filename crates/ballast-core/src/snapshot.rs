@@ -393,6 +393,21 @@ pub fn read_contacts_csv(
     Ok(out)
 }
 
+impl Default for BodyRecord {
+    fn default() -> Self {
+        Self {
+            id: 0,
+            kind: BodyKind::Sphere,
+            material: String::new(),
+            position_m: Vec3::zeros(),
+            orientation: [1.0, 0.0, 0.0, 0.0],
+            velocity_m_s: Vec3::zeros(),
+            angular_velocity_rad_s: Vec3::zeros(),
+            volume_m3: 0.0,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -460,20 +475,5 @@ mod tests {
             e.contains(":1") && e.contains("missing column 'material'"),
             "{e}"
         );
-    }
-}
-
-impl Default for BodyRecord {
-    fn default() -> Self {
-        Self {
-            id: 0,
-            kind: BodyKind::Sphere,
-            material: String::new(),
-            position_m: Vec3::zeros(),
-            orientation: [1.0, 0.0, 0.0, 0.0],
-            velocity_m_s: Vec3::zeros(),
-            angular_velocity_rad_s: Vec3::zeros(),
-            volume_m3: 0.0,
-        }
     }
 }

@@ -11,7 +11,7 @@ use ballast_contact::{Law, PairParameters};
 use ballast_core::{Material, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::contacts::ContactSet;
+use crate::contacts::{ContactSet, PairOut};
 use crate::world::Scratch;
 use crate::{Bodies, EnergyLedger, Spheres, Wall, World};
 
@@ -88,5 +88,15 @@ impl World {
         w.update_sphere_positions();
         w.update_contact_lists(true);
         w
+    }
+}
+
+impl ContactSet {
+    /// After deserialising: this step's outputs are not saved, so size them to the lists.
+    fn restore_outputs(&mut self) {
+        self.out.clear();
+        self.out.resize(self.pairs.len(), PairOut::default());
+        self.wall_out.clear();
+        self.wall_out.resize(self.wall_pairs.len(), PairOut::default());
     }
 }

@@ -190,17 +190,7 @@ mod tests {
         assert_eq!(c.body_start, vec![0, 2, 6]);
         assert_eq!(
             c.body_inc,
-            vec![0, 1, 0 | SIDE_J, 1 | SIDE_J, 2, 2 | SIDE_J]
+            vec![0, 1, SIDE_J, 1 | SIDE_J, 2, 2 | SIDE_J]
         );
-    }
-}
-
-impl ContactSet {
-    /// After deserialising: this step's outputs are not saved, so size them to the lists.
-    pub(crate) fn restore_outputs(&mut self) {
-        self.out.clear();
-        self.out.resize(self.pairs.len(), PairOut::default());
-        self.wall_out.clear();
-        self.wall_out.resize(self.wall_pairs.len(), PairOut::default());
     }
 }

@@ -235,7 +235,7 @@ impl Scene {
         if sim.output_every_steps == 0 {
             return err("simulation.output_every_steps must be ≥ 1".into());
         }
-        if !(sim.skin_fraction > 0.0) {
+        if sim.skin_fraction.is_nan() || sim.skin_fraction <= 0.0 {
             return err(format!(
                 "simulation.skin_fraction must be > 0 (got {})",
                 sim.skin_fraction

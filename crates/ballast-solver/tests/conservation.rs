@@ -92,14 +92,6 @@ fn cloud_conserves_linear_and_angular_momentum() {
 }
 
 /// Spheres dropped into a box with friction and dashpots.
-fn box_drop(local_damping: f64, wall_friction: f64) -> World {
-    box_drop_with(local_damping, wall_friction, 0.5, 0.2)
-}
-
-fn box_drop_with(local_damping: f64, wall_friction: f64, mu: f64, zeta: f64) -> World {
-    box_drop_dt(local_damping, wall_friction, mu, zeta, 1e-5)
-}
-
 fn box_drop_dt(local_damping: f64, wall_friction: f64, mu: f64, zeta: f64, dt: f64) -> World {
     box_drop_sized(
         local_damping,

@@ -36,7 +36,7 @@ fn run(world: &mut World, relative: bool) -> Impact {
     let (mut start, mut end) = (None, None);
     for _ in 0..200_000 {
         world.step().unwrap();
-        let touching = world.snapshot_contacts().len() > 0;
+        let touching = !world.snapshot_contacts().is_empty();
         if touching && start.is_none() {
             start = Some(world.time_s);
         }

@@ -1,0 +1,247 @@
+//! The direct shear scene (TOML). Unknown fields are errors; every error names the field.
+//!
+//! See `fixtures/scenes/direct_shear_fresh.toml` for every field with its meaning.
+
+use std::path::{Path, PathBuf};
+
+use ballast_boundary::ShearBox;
+use ballast_core::Material;
+use serde::Deserialize;
+
+/// `[box]`: the two-half shear box.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSection {
+    /// L, m.
+    pub length_m: f64,
+    /// B, m.
+    pub width_m: f64,
+    /// H of both halves together, m.
+    pub height_m: f64,
+}
+
+/// Particle shape of the specimen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// Equal-volume clumps of the template library.
+    Clumps,
+    /// The equal-volume spheres themselves.
+    Spheres,
+}
+
+/// `[specimen]`: how the specimen is prepared.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecimenSection {
+    /// Sieve file, relative to the scene file.
+    pub gradation: PathBuf,
+    /// All sizes of the gradation multiplied by this (1 = as given).
+    #[serde(default = "one")]
+    pub size_scale: f64,
+    /// Directory of clump templates (`*.json`), relative to the scene file.
+    pub templates: PathBuf,
+    /// `clumps` or `spheres`.
+    #[serde(default = "clumps")]
+    pub shape: Shape,
+    /// Target porosity of the specimen (templates' true volumes).
+    pub porosity: f64,
+    /// Random seed.
+    #[serde(default = "one_u64")]
+    pub seed: u64,
+    /// Friction while packing (lower packs denser).
+    #[serde(default)]
+    pub packing_friction: f64,
+    /// Stress of the top plate while compacting, Pa.
+    pub precompaction_stress_pa: f64,
+}
+
+/// `[ballast]` and `[walls]` contact constants (linear law, PFC-style per-body stiffness).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSection {
+    /// kg/m³ (walls: ignored, default 1).
+    #[serde(default = "one")]
+    pub density_kg_m3: f64,
+    /// N/m.
+    pub kn_n_m: f64,
+    /// N/m.
+    pub ks_n_m: f64,
+    /// μ.
+    pub friction: f64,
+    /// Critical damping ratio of the contact dashpots.
+    #[serde(default)]
+    pub damping_ratio: f64,
+}
+
+/// `[test]`: the shear stage.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TestSection {
+    /// σn target, Pa.
+    pub normal_stress_pa: f64,
+    /// Shear to this displacement, m.
+    pub shear_displacement_m: f64,
+    /// Velocity of the lower half, m/s.
+    pub shear_velocity_m_s: f64,
+    /// Fraction of the critical time step.
+    pub safety_factor: f64,
+    /// PFC local damping.
+    pub local_damping: f64,
+    /// Servo: fraction of the stress error corrected per step.
+    #[serde(default = "half")]
+    pub servo_alpha: f64,
+    /// Servo: largest plate speed, m/s.
+    pub servo_max_speed_m_s: f64,
+    /// Mass of the top plate, kg (its weight adds to σn, seed 001 Eq. 3).
+    #[serde(default)]
+    pub plate_mass_kg: f64,
+    /// A curve row every this much shear displacement, m.
+    pub output_every_m: f64,
+}
+
+/// A direct shear scene.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectShearScene {
+    /// Box.
+    #[serde(rename = "box")]
+    pub shear_box: BoxSection,
+    /// Specimen.
+    pub specimen: SpecimenSection,
+    /// Particles.
+    pub ballast: MaterialSection,
+    /// Walls.
+    pub walls: MaterialSection,
+    /// Shear stage.
+    pub test: TestSection,
+    /// Directory that relative paths are taken from (not in the file).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn one_u64() -> u64 {
+    1
+}
+fn half() -> f64 {
+    0.5
+}
+fn clumps() -> Shape {
+    Shape::Clumps
+}
+
+/// Porosities a packing of ballast can reach by gravity and compaction.
+pub const REACHABLE_POROSITY: (f64, f64) = (0.30, 0.60);
+
+impl DirectShearScene {
+    /// Read and check a scene file; errors name the file, line and field.
+    pub fn from_file(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read scene: {e}", path.display()))?;
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        Self::parse(&text, base).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Parse and check scene text; relative paths are taken from `base_dir`.
+    pub fn parse(text: &str, base_dir: PathBuf) -> Result<Self, String> {
+        let mut s: Self = toml::from_str(text).map_err(|e| e.to_string())?;
+        s.base_dir = base_dir;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check every value; the error names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        self.shear_box().validate()?;
+        self.ballast_material().validate().map_err(|e| e.to_string())?;
+        self.wall_material().validate().map_err(|e| e.to_string())?;
+        let sp = &self.specimen;
+        let (lo, hi) = REACHABLE_POROSITY;
+        if !(sp.porosity.is_finite() && sp.porosity > lo && sp.porosity < hi) {
+            return Err(format!(
+                "specimen.porosity {} cannot be reached: a packing of ballast by gravity and compaction lies in ({lo}, {hi})",
+                sp.porosity
+            ));
+        }
+        let pos = |name: &str, v: f64| -> Result<(), String> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be > 0 (got {v})"))
+            }
+        };
+        pos("specimen.size_scale", sp.size_scale)?;
+        pos("specimen.precompaction_stress_pa", sp.precompaction_stress_pa)?;
+        if !(sp.packing_friction.is_finite() && sp.packing_friction >= 0.0) {
+            return Err(format!(
+                "specimen.packing_friction must be ≥ 0 (got {})",
+                sp.packing_friction
+            ));
+        }
+        let t = &self.test;
+        pos("test.normal_stress_pa", t.normal_stress_pa)?;
+        pos("test.shear_displacement_m", t.shear_displacement_m)?;
+        pos("test.shear_velocity_m_s", t.shear_velocity_m_s)?;
+        pos("test.servo_max_speed_m_s", t.servo_max_speed_m_s)?;
+        pos("test.output_every_m", t.output_every_m)?;
+        if !(t.safety_factor > 0.0 && t.safety_factor <= 1.0) {
+            return Err(format!("test.safety_factor must be in (0, 1] (got {})", t.safety_factor));
+        }
+        if !(0.0..1.0).contains(&t.local_damping) {
+            return Err(format!("test.local_damping must be in [0, 1) (got {})", t.local_damping));
+        }
+        if !(t.servo_alpha > 0.0 && t.servo_alpha <= 1.0) {
+            return Err(format!("test.servo_alpha must be in (0, 1] (got {})", t.servo_alpha));
+        }
+        if !(t.plate_mass_kg.is_finite() && t.plate_mass_kg >= 0.0) {
+            return Err(format!("test.plate_mass_kg must be ≥ 0 (got {})", t.plate_mass_kg));
+        }
+        Ok(())
+    }
+
+    /// The box geometry.
+    pub fn shear_box(&self) -> ShearBox {
+        let b = &self.shear_box;
+        ShearBox {
+            length_m: b.length_m,
+            width_m: b.width_m,
+            height_m: b.height_m,
+            max_shear_m: self.test.shear_displacement_m,
+            headroom_m: b.height_m,
+        }
+    }
+
+    /// Material of the particles (index 0).
+    pub fn ballast_material(&self) -> Material {
+        material("ballast", &self.ballast)
+    }
+
+    /// Material of the walls (index 1).
+    pub fn wall_material(&self) -> Material {
+        material("walls", &self.walls)
+    }
+
+    /// Path of the gradation file.
+    pub fn gradation_path(&self) -> PathBuf {
+        self.base_dir.join(&self.specimen.gradation)
+    }
+
+    /// Path of the template directory.
+    pub fn templates_dir(&self) -> PathBuf {
+        self.base_dir.join(&self.specimen.templates)
+    }
+}
+
+fn material(name: &str, m: &MaterialSection) -> Material {
+    Material {
+        name: name.into(),
+        density_kg_m3: m.density_kg_m3,
+        kn_n_m: m.kn_n_m,
+        ks_n_m: m.ks_n_m,
+        friction: m.friction,
+        damping_ratio: m.damping_ratio,
+    }
+}
