@@ -7,10 +7,11 @@
 //! - `spheres`: N polydisperse spheres, radii uniform in 1.5–20 mm;
 //! - `clumps`: M clumps of 10 spheres (radii 5–10 mm) from 8 random templates.
 //!
-//! The initial packing is built by size-sorted layers (spheres: sorted by radius, placed in
-//! rows that touch along x, rows and layers spaced by their largest diameter; clumps: a lattice
-//! of the templates' bounding boxes), then settled with local damping under a boosted gravity
-//! (`--settle-gravity`) so the layers close up within a few thousand steps, then with normal
+//! The initial packing is built by deposition without rolling (spheres sorted by radius, largest
+//! at the bottom, swept over the box in rows; clumps at jittered lattice points with random
+//! orientations): each body is lowered until it touches the bed, so the packing starts dense and
+//! in contact. It is then settled with local damping 0.7 under a boosted gravity
+//! (`--settle-gravity`, so the contact network loads within a few thousand steps), then under normal
 //! gravity. The settled state (positions, orientations, velocities) is cached in
 //! `<cache-dir>/bench-bed-<kind>-<n>-s<seed>-<settle steps>.bin`, so later runs start at once.
 //!
@@ -48,10 +49,10 @@ pub struct BenchArgs {
     /// Rounds over the thread counts (the best time of each count is reported).
     #[arg(long, default_value_t = 2)]
     pub rounds: usize,
-    /// Settling steps under the boosted gravity (then half as many under normal gravity).
-    #[arg(long, default_value_t = 3000)]
+    /// Settling steps under the boosted gravity (then half as many ramping down to normal gravity).
+    #[arg(long, default_value_t = 4000)]
     pub settle_steps: u64,
-    /// Gravity while settling, m/s² (boosted so the layers close in a few thousand steps).
+    /// Gravity while settling, m/s² (boosted so the contact network loads in a few thousand steps).
     #[arg(long, default_value_t = 1000.0)]
     pub settle_gravity: f64,
     /// Local damping α during the timed steps (settling always uses 0.7).
@@ -96,7 +97,61 @@ fn material() -> Material {
     }
 }
 
-/// Spheres sorted by radius (largest at the bottom) in rows touching along x.
+/// Deposition without rolling: each body is lowered along z at its (x, y) until one of its
+/// spheres touches an already placed sphere or the floor. Columns of a 2-D grid hold the placed
+/// spheres.
+struct Deposit {
+    cell: f64,
+    n: usize,
+    columns: Vec<Vec<[f64; 4]>>,
+}
+
+impl Deposit {
+    fn new(side: f64, max_r: f64) -> Self {
+        let cell = 2.0 * max_r;
+        let n = (side / cell).ceil().max(1.0) as usize + 1;
+        Self {
+            cell,
+            n,
+            columns: vec![Vec::new(); n * n],
+        }
+    }
+    fn col(&self, x: f64) -> usize {
+        ((x / self.cell).floor().max(0.0) as usize).min(self.n - 1)
+    }
+    /// Lowest centre height for a body with sphere `parts` (offset, radius) at (x, y).
+    fn height(&self, parts: &[(Vec3, f64)], x: f64, y: f64) -> f64 {
+        let mut z = f64::NEG_INFINITY;
+        for &(o, r) in parts {
+            let (px, py) = (x + o.x, y + o.y);
+            z = z.max(r - o.z);
+            let (cx, cy) = (self.col(px), self.col(py));
+            for gx in cx.saturating_sub(1)..=(cx + 1).min(self.n - 1) {
+                for gy in cy.saturating_sub(1)..=(cy + 1).min(self.n - 1) {
+                    for q in &self.columns[gx * self.n + gy] {
+                        let (dx, dy, rs) = (q[0] - px, q[1] - py, q[3] + r);
+                        let h2 = rs * rs - dx * dx - dy * dy;
+                        if h2 > 0.0 {
+                            z = z.max(q[2] + h2.sqrt() - o.z);
+                        }
+                    }
+                }
+            }
+        }
+        // A hair of gap so no pair starts overlapping by round-off.
+        z + 1e-8
+    }
+    fn place(&mut self, parts: &[(Vec3, f64)], c: Vec3) {
+        for &(o, r) in parts {
+            let p = c + o;
+            let k = self.col(p.x) * self.n + self.col(p.y);
+            self.columns[k].push([p.x, p.y, p.z, r]);
+        }
+    }
+}
+
+/// Spheres sorted by radius (largest at the bottom), swept over the box in rows touching along
+/// x (every other sweep shifted by half a sphere), each lowered onto the bed below.
 fn sphere_bed(n: usize, seed: u64) -> Bed {
     let mut rng = Rng::new(seed);
     let mut radii: Vec<f64> = (0..n).map(|_| rng.range(1.5e-3, 20e-3)).collect();
@@ -105,46 +160,41 @@ fn sphere_bed(n: usize, seed: u64) -> Bed {
         .iter()
         .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r * r * r)
         .sum();
-    // Side so that a loose (~50 %) bed is about as high as it is wide.
-    let side = (solid / 0.5).cbrt();
+    // Side so that the bed is about as high as it is wide.
+    let side = (solid / 0.55).cbrt();
+    let max_r = radii.first().copied().unwrap_or(1.0);
+    let mut dep = Deposit::new(side, max_r);
     let mut bodies = Vec::with_capacity(n);
-    let (mut x, mut y0, mut z0) = (0.0, 0.0, 0.0);
-    let (mut row_r, mut layer_r) = (radii.first().copied().unwrap_or(0.0), 0.0f64);
-    let mut prev_r = 0.0;
-    let mut first_in_layer = true;
+    let (mut x, mut y0, mut row_r, mut prev_r, mut sweep) = (0.0, 0.0, max_r, 0.0, 0usize);
+    let mut top = 0.0f64;
     for &r in &radii {
-        if x + prev_r + r + r > side && x > 0.0 {
-            // new row
+        let shift = if sweep % 2 == 1 { row_r } else { 0.0 };
+        if x + prev_r + 2.0 * r > side && x > 0.0 {
             y0 += 2.0 * row_r;
             x = 0.0;
             prev_r = 0.0;
             row_r = r;
-            if y0 + 2.0 * r > side {
-                z0 += 2.0 * layer_r;
+            if y0 + 2.0 * r > side - shift {
                 y0 = 0.0;
-                layer_r = 0.0;
-                first_in_layer = true;
+                sweep += 1;
             }
         }
-        if first_in_layer {
-            layer_r = r;
-            first_in_layer = false;
-        }
-        x += if prev_r == 0.0 { r } else { prev_r + r };
-        // Tiny gap so that no pair starts overlapping.
-        x += 1e-9;
-        bodies.push(BodyDef::sphere(
-            r,
-            0,
-            Vec3::new(x, y0 + row_r, z0 + layer_r),
-        ));
+        let shift = if sweep % 2 == 1 { row_r } else { 0.0 };
+        x += if prev_r == 0.0 { r + shift } else { prev_r + r };
+        let y = (y0 + row_r + shift).min(side - r);
+        let parts = [(Vec3::zeros(), r)];
+        let z = dep.height(&parts, x, y);
+        let c = Vec3::new(x, y, z);
+        dep.place(&parts, c);
+        top = top.max(z + r);
+        bodies.push(BodyDef::sphere(r, 0, c));
         prev_r = r;
     }
     Bed {
         kind: "spheres",
         materials: vec![material()],
         bodies,
-        box_m: [side, side, z0 + 2.0 * layer_r],
+        box_m: [side, side, top],
     }
 }
 
@@ -182,45 +232,59 @@ fn template(rng: &mut Rng, k: usize, count: usize) -> ClumpTemplate {
     t
 }
 
-/// Clumps on a lattice of the templates' bounding boxes (same orientation, so none overlap).
+/// Clumps of random orientation at jittered lattice points, swept over the box and each
+/// lowered onto the bed below.
 fn clump_bed(n: usize, seed: u64) -> Bed {
     let mut rng = Rng::new(seed ^ 0xC1);
-    let templates: Vec<Arc<ClumpTemplate>> =
-        (0..8).map(|k| Arc::new(template(&mut rng, k, 10))).collect();
-    // Box of each template about its centroid; the lattice cell fits all of them.
-    let mut lo = Vec3::zeros();
-    let mut hi = Vec3::zeros();
+    let templates: Vec<Arc<ClumpTemplate>> = (0..8)
+        .map(|k| Arc::new(template(&mut rng, k, 10)))
+        .collect();
+    let (mut bound, mut max_r, mut volume) = (0.0f64, 0.0f64, 0.0);
     for t in &templates {
         let c = Vec3::from(t.centroid_m.unwrap_or_default());
         for s in &t.spheres {
-            let p = Vec3::from(s.center_m) - c;
-            lo = lo.inf(&(p - Vec3::repeat(s.radius_m)));
-            hi = hi.sup(&(p + Vec3::repeat(s.radius_m)));
+            bound = bound.max((Vec3::from(s.center_m) - c).norm() + s.radius_m);
+            max_r = max_r.max(s.radius_m);
         }
+        volume += t.volume_m3.unwrap_or(0.0) / templates.len() as f64;
     }
-    let cell = hi - lo + Vec3::repeat(0.2e-3);
-    let per_row = ((n as f64).cbrt() * 1.2).ceil() as usize;
+    let side = (n as f64 * volume / 0.45).cbrt();
+    let pitch = 1.2 * bound;
+    let per_row = ((side - 2.0 * bound) / pitch).floor().max(1.0) as usize + 1;
+    let mut dep = Deposit::new(side, max_r);
     let mut bodies = Vec::with_capacity(n);
+    let mut top = 0.0f64;
     for k in 0..n {
-        let (ix, iy, iz) = (k % per_row, (k / per_row) % per_row, k / (per_row * per_row));
-        let pos = Vec3::new(
-            ix as f64 * cell.x - lo.x,
-            iy as f64 * cell.y - lo.y,
-            iz as f64 * cell.z - lo.z,
-        ) + Vec3::repeat(0.1e-3);
+        let cell = k % (per_row * per_row);
+        let sweep = k / (per_row * per_row);
+        let shift = if sweep % 2 == 1 { 0.5 * pitch } else { 0.0 };
+        let jitter = |rng: &mut Rng| rng.range(-0.15, 0.15) * pitch;
+        let x = (bound + (cell % per_row) as f64 * pitch + shift + jitter(&mut rng))
+            .clamp(bound, side - bound);
+        let y = (bound + (cell / per_row) as f64 * pitch + shift + jitter(&mut rng))
+            .clamp(bound, side - bound);
         let t = templates[rng.below(templates.len())].clone();
-        bodies.push(BodyDef::clump(t, 0, pos, Quat::identity()));
+        let q = rng.unit_quaternion();
+        let q = Quat::new_normalize(Quaternion::new(q[0], q[1], q[2], q[3]));
+        let c = Vec3::from(t.centroid_m.unwrap_or_default());
+        let parts: Vec<(Vec3, f64)> = t
+            .spheres
+            .iter()
+            .map(|s| (q * (Vec3::from(s.center_m) - c), s.radius_m))
+            .collect();
+        let z = dep.height(&parts, x, y);
+        let pos = Vec3::new(x, y, z);
+        dep.place(&parts, pos);
+        for (o, r) in &parts {
+            top = top.max(pos.z + o.z + r);
+        }
+        bodies.push(BodyDef::clump(t, 0, pos, q));
     }
-    let layers = n.div_ceil(per_row * per_row);
     Bed {
         kind: "clumps",
         materials: vec![material()],
         bodies,
-        box_m: [
-            per_row as f64 * cell.x + 0.2e-3,
-            per_row as f64 * cell.y + 0.2e-3,
-            layers as f64 * cell.z,
-        ],
+        box_m: [side, side, top],
     }
 }
 
@@ -296,7 +360,10 @@ fn save_state(bed: &Bed, path: &Path) -> std::io::Result<()> {
 
 fn load_state(bed: &mut Bed, path: &Path) -> Option<()> {
     let mut bytes = Vec::new();
-    std::fs::File::open(path).ok()?.read_to_end(&mut bytes).ok()?;
+    std::fs::File::open(path)
+        .ok()?
+        .read_to_end(&mut bytes)
+        .ok()?;
     let n = u64::from_le_bytes(bytes.get(..8)?.try_into().ok()?) as usize;
     if n != bed.bodies.len() || bytes.len() != 8 + n * STATE_F64 * 8 {
         return None;
@@ -332,10 +399,14 @@ fn settle(bed: &mut Bed, args: &BenchArgs) -> Result<(), String> {
     w.gravity_m_s2 = Vec3::new(0.0, 0.0, -args.settle_gravity);
     let relax = args.settle_steps / 2;
     for k in 0..args.settle_steps + relax {
-        if k == args.settle_steps {
-            w.gravity_m_s2 = Vec3::new(0.0, 0.0, -GRAVITY);
+        if k >= args.settle_steps {
+            // Ramp down to normal gravity, so the bed does not spring back.
+            let f = (k - args.settle_steps + 1) as f64 / relax as f64;
+            let g = args.settle_gravity + (GRAVITY - args.settle_gravity) * f;
+            w.gravity_m_s2 = Vec3::new(0.0, 0.0, -g);
         }
-        w.step().map_err(|e| format!("settling {}: {e}", bed.kind))?;
+        w.step()
+            .map_err(|e| format!("settling {}: {e}", bed.kind))?;
     }
     println!(
         "  settled {} steps ({} at {} m/s², {} at {GRAVITY} m/s²) in {:.1} s; unbalanced force ratio {:.2e}",
@@ -492,10 +563,13 @@ fn bench_bed(mut bed: Bed, args: &BenchArgs) -> Result<(), String> {
             );
         }
     }
-    let same = best.windows(2).all(|p| p[0].fingerprint == p[1].fingerprint);
+    let same = best
+        .windows(2)
+        .all(|p| p[0].fingerprint == p[1].fingerprint);
     println!(
-        "    final state bit-identical across thread counts: {}",
-        if same { "yes" } else { "NO" }
+        "    final state bit-identical across thread counts: {} (fingerprint {:016x})",
+        if same { "yes" } else { "NO" },
+        best.first().map_or(0, |m| m.fingerprint)
     );
     if !same {
         return Err("results differ between thread counts".into());
@@ -513,7 +587,11 @@ fn write_lammps(bed: &Bed, path: &Path) -> std::io::Result<()> {
     let [lx, ly, lz] = bed.box_m;
     writeln!(f, "ballast bench bed: {} spheres\n", bed.bodies.len())?;
     writeln!(f, "{} atoms\n1 atom types\n", bed.bodies.len())?;
-    writeln!(f, "0 {lx:.9} xlo xhi\n0 {ly:.9} ylo yhi\n0 {:.9} zlo zhi\n", lz * 1.5)?;
+    writeln!(
+        f,
+        "0 {lx:.9} xlo xhi\n0 {ly:.9} ylo yhi\n0 {:.9} zlo zhi\n",
+        lz * 1.5
+    )?;
     writeln!(f, "Atoms\n")?;
     for (k, d) in bed.bodies.iter().enumerate() {
         let r = match d.shape {
@@ -551,7 +629,7 @@ fn write_lammps(bed: &Bed, path: &Path) -> std::io::Result<()> {
 
 /// Run `shear bench`.
 pub fn run(args: BenchArgs) -> Result<(), String> {
-    if args.threads.iter().any(|&t| t == 0) {
+    if args.threads.contains(&0) {
         return Err("--threads: thread counts must be ≥ 1".into());
     }
     println!(

@@ -16,7 +16,10 @@ impl CsvFile {
     /// Create with a header line.
     pub fn create(path: &Path, header: &str) -> Result<Self, String> {
         let f = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut s = Self { path: path.to_path_buf(), w: std::io::BufWriter::new(f) };
+        let mut s = Self {
+            path: path.to_path_buf(),
+            w: std::io::BufWriter::new(f),
+        };
         s.line(header)?;
         Ok(s)
     }
@@ -30,12 +33,17 @@ impl CsvFile {
         };
         let mut lines = text.lines();
         if lines.next() != Some(header) {
-            return Err(format!("{}: not a file of this kind (header differs); use another --out", path.display()));
+            return Err(format!(
+                "{}: not a file of this kind (header differs); use another --out",
+                path.display()
+            ));
         }
         let mut s = Self::create(path, header)?;
         for l in lines {
             match l.split(',').next().and_then(|v| v.parse::<u64>().ok()) {
-                Some(k) if k <= step && l.split(',').count() == header.split(',').count() => s.line(l)?,
+                Some(k) if k <= step && l.split(',').count() == header.split(',').count() => {
+                    s.line(l)?
+                }
                 _ => break,
             }
         }
@@ -50,7 +58,9 @@ impl CsvFile {
 
     /// Flush to disk.
     pub fn flush(&mut self) -> Result<(), String> {
-        self.w.flush().map_err(|e| format!("{}: {e}", self.path.display()))
+        self.w
+            .flush()
+            .map_err(|e| format!("{}: {e}", self.path.display()))
     }
 }
 

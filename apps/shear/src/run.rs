@@ -1,6 +1,27 @@
 //! `shear run`: lab tests (direct shear) from a scene, with a built-in quick default.
+//!
+//! Stages: prepare the specimen (or load one with `--specimen`), consolidate under the servo
+//! at σn, shear the lower half at constant velocity to the scene's displacement. Outputs in
+//! `--out`: `curve.csv`, `curve.svg`, `summary.json`, `specimen.json` and
+//! `states/<label>/` at 0, 3, 5, 10 % shear strain and at the end.
 
+mod outputs;
+mod plot;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use ballast_core::curve::write_curve_csv;
+use ballast_core::units::parse_pressure_pa;
+use ballast_core::CurvePoint;
+use ballast_labtests::{prepare, DirectShearScene, DirectShearTest, Shape, Specimen};
 use clap::Args;
+
+use crate::progress::{Progress, StopFlag};
+use outputs::{peak, write_state, write_summary, Summary, STATE_STRAINS};
+
+/// The built-in quick scene (a half-size box, same physics as `direct_shear_fresh.toml`).
+const QUICK_SCENE: &str = include_str!("../../../fixtures/scenes/direct_shear_quick.toml");
 
 /// Arguments of `shear run`.
 #[derive(Debug, Args)]
@@ -10,9 +31,246 @@ pub struct RunArgs {
     /// Output directory.
     #[arg(long, default_value = "runs/direct_shear_quick")]
     pub out: std::path::PathBuf,
+    /// Normal stress, e.g. 51kPa (overrides test.normal_stress_pa).
+    #[arg(long)]
+    pub normal_stress: Option<String>,
+    /// Shear velocity of the lower half, m/s (overrides test.shear_velocity_m_s).
+    #[arg(long)]
+    pub shear_velocity: Option<f64>,
+    /// Smaller specimen with the same physics: half-size box and gradation (about a minute).
+    #[arg(long)]
+    pub quick: bool,
+    /// Shear a prepared specimen (a `specimen.json` of an earlier run) instead of preparing one.
+    #[arg(long)]
+    pub specimen: Option<PathBuf>,
+    /// Use equal-volume spheres instead of clumps.
+    #[arg(long)]
+    pub spheres: bool,
+    /// Also run at half the shear rate on the same specimen and report the peak difference.
+    #[arg(long)]
+    pub rate_check: bool,
+}
+
+/// The scene with the command-line overrides.
+fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
+    let mut scene = match &args.scene {
+        Some(p) => DirectShearScene::from_file(p)?,
+        None => {
+            let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes");
+            DirectShearScene::parse(QUICK_SCENE, base)
+                .map_err(|e| format!("built-in quick scene: {e}"))?
+        }
+    };
+    if args.quick && args.scene.is_some() {
+        let b = &mut scene.shear_box;
+        b.length_m *= 0.5;
+        b.width_m *= 0.5;
+        b.height_m *= 0.5;
+        scene.specimen.size_scale *= 0.5;
+        scene.test.shear_displacement_m *= 0.5;
+        scene.test.output_every_m *= 0.5;
+    }
+    if let Some(s) = &args.normal_stress {
+        scene.test.normal_stress_pa =
+            parse_pressure_pa(s).map_err(|e| format!("--normal-stress: {e}"))?;
+    }
+    if let Some(v) = args.shear_velocity {
+        scene.test.shear_velocity_m_s = v;
+    }
+    if args.spheres {
+        scene.specimen.shape = Shape::Spheres;
+    }
+    scene.validate()?;
+    Ok(scene)
 }
 
 /// Run `shear run`.
-pub fn run(_args: RunArgs) -> Result<(), String> {
-    Err("shear run is not built yet".into())
+pub fn run(args: RunArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let scene = load_scene(&args)?;
+    let out = &args.out;
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let stop = StopFlag::install();
+    let specimen = match &args.specimen {
+        Some(p) => Specimen::load(p)?,
+        None => {
+            let bar = Progress::new(1000, "preparing");
+            let mut last_stage = String::new();
+            let mut cb = |stage: &str, f: f64| {
+                if stage != last_stage {
+                    eprintln!("{stage} ({:.1} s)", started.elapsed().as_secs_f64());
+                    last_stage = stage.to_string();
+                }
+                bar.message(format!("{stage} {f:.3}"));
+                bar.set((f.clamp(0.0, 1.0) * 1000.0) as u64);
+                !stop.requested()
+            };
+            let prep = prepare(&scene, &mut cb);
+            bar.finish();
+            let prep = prep.map_err(|e| format!("preparing the specimen: {e}"))?;
+            if let Some(w) = &prep.warning {
+                eprintln!("warning: {w}");
+            }
+            eprintln!(
+                "specimen: {} particles, porosity {:.3} (target {}), {} steps, {:.1} s",
+                prep.specimen.particles.len(),
+                prep.specimen.porosity,
+                scene.specimen.porosity,
+                prep.steps,
+                started.elapsed().as_secs_f64()
+            );
+            prep.specimen
+        }
+    };
+    specimen.save(&out.join("specimen.json"))?;
+    let summary = shear(&scene, &specimen, out, &stop, started)?;
+    println!(
+        "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
+        summary.peak_shear_stress_kpa,
+        summary.shear_strain_at_peak_percent,
+        summary.peak_stress_ratio,
+        summary.max_dilation_percent,
+        summary.inertial_number,
+        summary.wall_seconds
+    );
+    if args.rate_check && summary.complete {
+        let mut slow = scene.clone();
+        slow.test.shear_velocity_m_s *= 0.5;
+        let dir = out.join("half_rate");
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let s2 = shear(&slow, &specimen, &dir, &stop, Instant::now())?;
+        let diff = (summary.peak_shear_stress_kpa - s2.peak_shear_stress_kpa)
+            / s2.peak_shear_stress_kpa
+            * 100.0;
+        let verdict = if diff.abs() <= 3.0 {
+            "within"
+        } else {
+            "NOT within"
+        };
+        println!(
+            "rate check: peak {:.1} kPa at v = {} m/s, {:.1} kPa at half rate: {:+.1} % ({verdict} 3 %)",
+            summary.peak_shear_stress_kpa,
+            scene.test.shear_velocity_m_s,
+            s2.peak_shear_stress_kpa,
+            diff
+        );
+        let p = out.join("rate_check.json");
+        let j = serde_json::json!({
+            "shear_velocity_m_s": scene.test.shear_velocity_m_s,
+            "peak_shear_stress_kpa": summary.peak_shear_stress_kpa,
+            "half_rate_peak_shear_stress_kpa": s2.peak_shear_stress_kpa,
+            "difference_percent": diff,
+            "within_3_percent": diff.abs() <= 3.0,
+        });
+        std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
+            .map_err(|e| format!("{}: {e}", p.display()))?;
+    }
+    println!("curve:    {}", out.join("curve.csv").display());
+    println!("picture:  {}", out.join("curve.svg").display());
+    println!("summary:  {}", out.join("summary.json").display());
+    println!("states:   {}", out.join("states").display());
+    if !summary.complete {
+        return Err("stopped before the end; what was written is kept".into());
+    }
+    Ok(())
+}
+
+/// Consolidate and shear `specimen` under `scene`, writing the outputs in `out`.
+fn shear(
+    scene: &DirectShearScene,
+    specimen: &Specimen,
+    out: &Path,
+    stop: &StopFlag,
+    started: Instant,
+) -> Result<Summary, String> {
+    let mut test = DirectShearTest::new(scene, specimen)?;
+    let consolidation_max = ((0.05 / test.world.dt_s) as u64).min(40_000);
+    let mut steps = test.consolidate(consolidation_max)?;
+    let bx = test.shear_box;
+    let h = test.specimen_height_m;
+    let total = test.steps_for(scene.test.shear_displacement_m);
+    let inertial = test.inertial_number();
+    eprintln!(
+        "shearing at {} m/s: Δt = {:.2e} s, {} steps, I = {:.1e}",
+        test.shear_velocity_m_s, test.world.dt_s, total, inertial
+    );
+    let bar = Progress::new(total, "shearing");
+    let mut curve: Vec<CurvePoint> = Vec::new();
+    let mut acc = (0.0, 0.0, 0usize);
+    let mut next_row = 0.0;
+    let mut next_state = 0;
+    let every = scene.test.output_every_m;
+    let mut complete = true;
+    for k in 0..total {
+        if stop.requested() {
+            complete = false;
+            break;
+        }
+        let s = test.step(true)?;
+        steps += 1;
+        acc.0 += s.shear_stress_pa;
+        acc.1 += s.normal_stress_pa;
+        acc.2 += 1;
+        if s.shear_displacement_m >= next_row || k + 1 == total {
+            let mut avg = s;
+            avg.shear_stress_pa = acc.0 / acc.2 as f64;
+            avg.normal_stress_pa = acc.1 / acc.2 as f64;
+            acc = (0.0, 0.0, 0);
+            let p = avg.curve_point(bx.length_m, h);
+            curve.push(p);
+            next_row += every;
+            if curve.len().is_multiple_of(20) {
+                write_curve_csv(&out.join("curve.csv"), &curve).map_err(|e| e.to_string())?;
+                bar.message(format!(
+                    "τ {:.1} kPa, σn {:.1} kPa",
+                    p.shear_stress_kpa, p.normal_stress_kpa
+                ));
+            }
+            while next_state < STATE_STRAINS.len()
+                && p.shear_strain_percent >= STATE_STRAINS[next_state].0
+            {
+                write_state(out, STATE_STRAINS[next_state].1, &test.world, &p)?;
+                next_state += 1;
+            }
+        }
+        if k % 500 == 0 {
+            bar.set(k);
+        }
+    }
+    bar.finish();
+    let last = test.state().curve_point(bx.length_m, h);
+    write_state(out, "end", &test.world, &last)?;
+    write_curve_csv(&out.join("curve.csv"), &curve).map_err(|e| e.to_string())?;
+    let label = match scene.specimen.shape {
+        Shape::Clumps => "clumps",
+        Shape::Spheres => "spheres",
+    };
+    let caption = format!(
+        "σn = {:.0} kPa, {label}",
+        scene.test.normal_stress_pa * 1e-3
+    );
+    if let Err(e) = plot::write_curve_picture(out, &curve, &caption) {
+        eprintln!("warning: curve picture not written: {e}");
+    }
+    let (tp, ep, ratio, dil) = peak(&curve);
+    let (clumps, spheres) = specimen.counts();
+    let summary = Summary {
+        peak_shear_stress_kpa: tp,
+        shear_strain_at_peak_percent: ep,
+        max_dilation_percent: dil,
+        peak_stress_ratio: ratio,
+        porosity: 1.0 - specimen.solid_volume_m3() / (bx.length_m * bx.width_m * h),
+        clumps,
+        spheres,
+        steps,
+        time_step_s: test.world.dt_s,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        inertial_number: inertial,
+        normal_stress_kpa: scene.test.normal_stress_pa * 1e-3,
+        shape: label.into(),
+        shear_velocity_m_s: test.shear_velocity_m_s,
+        complete,
+    };
+    write_summary(out, &summary)?;
+    Ok(summary)
 }

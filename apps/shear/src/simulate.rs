@@ -107,14 +107,22 @@ impl SimulationOutputs {
         for k in 0..b.len() {
             let (x, v, w, q) = (b.pos[k], b.vel[k], b.omega[k], b.orientation(k));
             let mut row = format!("{step},{},{k}", Num(t));
-            for c in [x.x, x.y, x.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z] {
+            for c in [
+                x.x, x.y, x.z, q.w, q.i, q.j, q.k, v.x, v.y, v.z, w.x, w.y, w.z,
+            ] {
                 row.push_str(&format!(",{}", Num(c)));
             }
             self.trace.line(&row)?;
         }
         for (k, wall) in world.walls.iter().enumerate() {
             let f = wall.force_n;
-            self.walls.line(&format!("{step},{},{k},{},{},{}", Num(t), Num(f.x), Num(f.y), Num(f.z)))?;
+            self.walls.line(&format!(
+                "{step},{},{k},{},{},{}",
+                Num(t),
+                Num(f.x),
+                Num(f.y),
+                Num(f.z)
+            ))?;
         }
         let e = world.energy();
         let values = [
@@ -163,8 +171,12 @@ impl SimulationOutputs {
 /// Run `shear simulate`.
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let scene = Scene::from_file(&args.scene).map_err(|e| e.to_string())?;
-    let builder = scene.to_builder().map_err(|e| format!("{}: {e}", args.scene.display()))?;
-    let world = builder.build().map_err(|e| format!("{}: {e}", args.scene.display()))?;
+    let builder = scene
+        .to_builder()
+        .map_err(|e| format!("{}: {e}", args.scene.display()))?;
+    let world = builder
+        .build()
+        .map_err(|e| format!("{}: {e}", args.scene.display()))?;
     let steps = (scene.simulation.duration_s / world.dt_s).ceil() as u64;
     eprintln!(
         "{} bodies, {} spheres, {} walls; time step {:e} s (critical estimate {:e} s); {steps} steps",
@@ -176,16 +188,31 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     );
     let mut out = SimulationOutputs::open(&args.output, None)?;
     out.write(&world)?;
-    drive(world, steps, scene.simulation.output_every_steps, &args.output, out)
+    drive(
+        world,
+        steps,
+        scene.simulation.output_every_steps,
+        &args.output,
+        out,
+    )
 }
 
 /// Run `shear resume`.
 pub fn resume(args: ResumeArgs) -> Result<(), String> {
     let ckpt: SimulateCheckpoint = read_checkpoint(&args.checkpoint).map_err(|e| e.to_string())?;
     let world = World::from_state(ckpt.world);
-    eprintln!("resuming at step {} of {} (t = {:e} s)", world.step, ckpt.steps_total, world.time_s);
+    eprintln!(
+        "resuming at step {} of {} (t = {:e} s)",
+        world.step, ckpt.steps_total, world.time_s
+    );
     let out = SimulationOutputs::open(&args.output, Some(world.step))?;
-    drive(world, ckpt.steps_total, ckpt.output_every, &args.output, out)
+    drive(
+        world,
+        ckpt.steps_total,
+        ckpt.output_every,
+        &args.output,
+        out,
+    )
 }
 
 fn drive(
@@ -205,19 +232,25 @@ fn drive(
             break Ok(());
         }
         if stop.requested() {
-            eprintln!("stopped by Ctrl-C at step {}; outputs are complete up to there", world.step);
+            eprintln!(
+                "stopped by Ctrl-C at step {}; outputs are complete up to there",
+                world.step
+            );
             break Ok(());
         }
         if let Err(e) = world.step() {
             let _ = out.write(&world);
-            break Err(format!("{e}\noutputs up to the failure are in {}", opt.out.display()));
+            break Err(format!(
+                "{e}\noutputs up to the failure are in {}",
+                opt.out.display()
+            ));
         }
-        if world.step % every == 0 || world.step == steps {
+        if world.step.is_multiple_of(every) || world.step == steps {
             out.write(&world)?;
             progress.set(world.step);
         }
         if let Some(n) = opt.checkpoint_every {
-            if n > 0 && world.step % n == 0 {
+            if n > 0 && world.step.is_multiple_of(n) {
                 save_checkpoint(&opt.out, &world, steps, every)?;
             }
         }
@@ -240,13 +273,24 @@ fn drive(
 fn write_state(dir: &Path, world: &World) -> Result<(), String> {
     use ballast_core::snapshot::{write_bodies_csv, write_contacts_csv};
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    write_bodies_csv(&dir.join("bodies.csv"), &world.snapshot_bodies()).map_err(|e| e.to_string())?;
-    write_contacts_csv(&dir.join("contacts.csv"), &world.snapshot_contacts()).map_err(|e| e.to_string())
+    write_bodies_csv(&dir.join("bodies.csv"), &world.snapshot_bodies())
+        .map_err(|e| e.to_string())?;
+    write_contacts_csv(&dir.join("contacts.csv"), &world.snapshot_contacts())
+        .map_err(|e| e.to_string())
 }
 
-fn save_checkpoint(dir: &Path, world: &World, steps_total: u64, output_every: u64) -> Result<(), String> {
+fn save_checkpoint(
+    dir: &Path,
+    world: &World,
+    steps_total: u64,
+    output_every: u64,
+) -> Result<(), String> {
     let d = dir.join("checkpoints");
     std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
-    let ckpt = SimulateCheckpoint { steps_total, output_every, world: world.save_state() };
+    let ckpt = SimulateCheckpoint {
+        steps_total,
+        output_every,
+        world: world.save_state(),
+    };
     write_checkpoint(d.join(format!("step_{}.ckpt", world.step)), &ckpt).map_err(|e| e.to_string())
 }

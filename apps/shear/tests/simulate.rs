@@ -21,7 +21,10 @@ fn tmp(name: &str) -> PathBuf {
 /// Run and return (success, stderr).
 fn run(cmd: &mut Command) -> (bool, String) {
     let out = cmd.output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 const BASE: &str = r#"
@@ -45,7 +48,11 @@ fn scene_error(name: &str, text: &str) -> String {
     let d = tmp(name);
     let p = d.join("scene.toml");
     std::fs::write(&p, text).unwrap();
-    let (ok, err) = run(shear().arg("simulate").arg(&p).arg("--out").arg(d.join("out")));
+    let (ok, err) = run(shear()
+        .arg("simulate")
+        .arg(&p)
+        .arg("--out")
+        .arg(d.join("out")));
     assert!(!ok, "{name}: must fail");
     assert!(!err.contains("panicked"), "{name}: {err}");
     err
@@ -53,19 +60,37 @@ fn scene_error(name: &str, text: &str) -> String {
 
 #[test]
 fn bad_scenes_name_the_field() {
-    let e = scene_error("unknown", &BASE.replace("friction = 0.5", "friction = 0.5\ncolour = 3"));
+    let e = scene_error(
+        "unknown",
+        &BASE.replace("friction = 0.5", "friction = 0.5\ncolour = 3"),
+    );
     assert!(e.contains("colour") && e.contains("scene.toml"), "{e}");
-    let e = scene_error("material", &BASE.replace("material = \"glass\"\nradius", "material = \"steel\"\nradius"));
-    assert!(e.contains("sphere[0].material") && e.contains("steel"), "{e}");
+    let e = scene_error(
+        "material",
+        &BASE.replace(
+            "material = \"glass\"\nradius",
+            "material = \"steel\"\nradius",
+        ),
+    );
+    assert!(
+        e.contains("sphere[0].material") && e.contains("steel"),
+        "{e}"
+    );
     let e = scene_error("stiffness", &BASE.replace("kn_n_m = 1e6", "kn_n_m = -1e6"));
     assert!(e.contains("kn_n_m") && e.contains("glass"), "{e}");
-    let e = scene_error("dt", &BASE.replace("safety_factor = 0.2", "time_step_s = 1.0"));
+    let e = scene_error(
+        "dt",
+        &BASE.replace("safety_factor = 0.2", "time_step_s = 1.0"),
+    );
     assert!(e.contains("critical time step") && e.contains("1e0"), "{e}");
     let e = scene_error(
         "template",
         &format!("{BASE}\n[[clump]]\ntemplate = \"missing.json\"\nmaterial = \"glass\"\nposition_m = [0.0, 0.0, 0.2]\n"),
     );
-    assert!(e.contains("clump[0].template") && e.contains("missing.json"), "{e}");
+    assert!(
+        e.contains("clump[0].template") && e.contains("missing.json"),
+        "{e}"
+    );
     let e = scene_error("syntax", "[simulation\nduration_s = 1");
     assert!(e.contains("line 1") || e.contains("1:"), "{e}");
 }
@@ -85,7 +110,12 @@ fn resumed_clump_run_is_bit_identical() {
     let scene = root().join("fixtures/scenes/mixed_box.toml");
     let d = tmp("resume");
     let (full, cut) = (d.join("full"), d.join("cut"));
-    let (ok, err) = run(shear().arg("simulate").arg(&scene).arg("--out").arg(&full).args(["--checkpoint-every", "10000"]));
+    let (ok, err) = run(shear()
+        .arg("simulate")
+        .arg(&scene)
+        .arg("--out")
+        .arg(&full)
+        .args(["--checkpoint-every", "10000"]));
     assert!(ok, "{err}");
     let ckpt = full.join("checkpoints/step_20000.ckpt");
     assert!(ckpt.exists());
@@ -119,17 +149,39 @@ fn recordings_and_bad_checkpoints() {
         .arg(d.join("vtk")));
     assert!(ok, "{err}");
     let mcap = std::fs::read(d.join("run.mcap")).unwrap();
-    assert!(mcap.starts_with(b"\x89MCAP0\r\n") && mcap.ends_with(b"\x89MCAP0\r\n"), "finished MCAP");
+    assert!(
+        mcap.starts_with(b"\x89MCAP0\r\n") && mcap.ends_with(b"\x89MCAP0\r\n"),
+        "finished MCAP"
+    );
     assert!(d.join("vtk/spheres.pvd").exists());
     // foreign and truncated checkpoints are refused with a message
     let bad = d.join("bad.ckpt");
     std::fs::write(&bad, b"not a checkpoint at all").unwrap();
-    let (ok, err) = run(shear().arg("resume").arg(&bad).arg("--out").arg(d.join("r")));
-    assert!(!ok && err.contains("bad.ckpt") && !err.contains("panicked"), "{err}");
-    let (ok, err) = run(shear().arg("simulate").arg(&scene).arg("--out").arg(d.join("c")).args(["--checkpoint-every", "1000"]));
+    let (ok, err) = run(shear()
+        .arg("resume")
+        .arg(&bad)
+        .arg("--out")
+        .arg(d.join("r")));
+    assert!(
+        !ok && err.contains("bad.ckpt") && !err.contains("panicked"),
+        "{err}"
+    );
+    let (ok, err) = run(shear()
+        .arg("simulate")
+        .arg(&scene)
+        .arg("--out")
+        .arg(d.join("c"))
+        .args(["--checkpoint-every", "1000"]));
     assert!(ok, "{err}");
     let good = std::fs::read(d.join("c/checkpoints/step_1000.ckpt")).unwrap();
     std::fs::write(&bad, &good[..good.len() / 2]).unwrap();
-    let (ok, err) = run(shear().arg("resume").arg(&bad).arg("--out").arg(d.join("r")));
-    assert!(!ok && err.to_lowercase().contains("truncated") && !err.contains("panicked"), "{err}");
+    let (ok, err) = run(shear()
+        .arg("resume")
+        .arg(&bad)
+        .arg("--out")
+        .arg(d.join("r")));
+    assert!(
+        !ok && err.to_lowercase().contains("truncated") && !err.contains("panicked"),
+        "{err}"
+    );
 }

@@ -80,7 +80,9 @@ impl ShearBox {
                 return Err(format!("box.{name} must be > 0 (got {v})"));
             }
         }
-        if !(self.max_shear_m.is_finite() && self.max_shear_m >= 0.0 && self.max_shear_m < self.length_m)
+        if !(self.max_shear_m.is_finite()
+            && self.max_shear_m >= 0.0
+            && self.max_shear_m < self.length_m)
         {
             return Err(format!(
                 "shear displacement must be in [0, box length) (got {} m)",
@@ -106,20 +108,90 @@ impl ShearBox {
         let (x, y, z) = (Vec3::x(), Vec3::y(), Vec3::z());
         let w = vec![
             // lower half
-            rect(Vec3::new(l / 2.0, b / 2.0, 0.0), z, x, l / 2.0, b / 2.0, material),
-            rect(Vec3::new(0.0, b / 2.0, h / 4.0), x, y, b / 2.0, h / 4.0, material),
-            rect(Vec3::new(l, b / 2.0, h / 4.0), -x, y, b / 2.0, h / 4.0, material),
-            rect(Vec3::new(l / 2.0, 0.0, h / 4.0), y, x, l / 2.0 + ext, h / 4.0, material),
-            rect(Vec3::new(l / 2.0, b, h / 4.0), -y, x, l / 2.0 + ext, h / 4.0, material),
-            rect(Vec3::new(-ext / 2.0, b / 2.0, h / 2.0), z, x, ext / 2.0, b / 2.0, material),
+            rect(
+                Vec3::new(l / 2.0, b / 2.0, 0.0),
+                z,
+                x,
+                l / 2.0,
+                b / 2.0,
+                material,
+            ),
+            rect(
+                Vec3::new(0.0, b / 2.0, h / 4.0),
+                x,
+                y,
+                b / 2.0,
+                h / 4.0,
+                material,
+            ),
+            rect(
+                Vec3::new(l, b / 2.0, h / 4.0),
+                -x,
+                y,
+                b / 2.0,
+                h / 4.0,
+                material,
+            ),
+            rect(
+                Vec3::new(l / 2.0, 0.0, h / 4.0),
+                y,
+                x,
+                l / 2.0 + ext,
+                h / 4.0,
+                material,
+            ),
+            rect(
+                Vec3::new(l / 2.0, b, h / 4.0),
+                -y,
+                x,
+                l / 2.0 + ext,
+                h / 4.0,
+                material,
+            ),
+            rect(
+                Vec3::new(-ext / 2.0, b / 2.0, h / 2.0),
+                z,
+                x,
+                ext / 2.0,
+                b / 2.0,
+                material,
+            ),
             // upper half
             rect(Vec3::new(0.0, b / 2.0, zu), x, y, b / 2.0, hu, material),
             rect(Vec3::new(l, b / 2.0, zu), -x, y, b / 2.0, hu, material),
-            rect(Vec3::new(l / 2.0, 0.0, zu), y, x, l / 2.0 + ext, hu, material),
-            rect(Vec3::new(l / 2.0, b, zu), -y, x, l / 2.0 + ext, hu, material),
-            rect(Vec3::new(l + ext / 2.0, b / 2.0, h / 2.0), -z, x, ext / 2.0, b / 2.0, material),
+            rect(
+                Vec3::new(l / 2.0, 0.0, zu),
+                y,
+                x,
+                l / 2.0 + ext,
+                hu,
+                material,
+            ),
+            rect(
+                Vec3::new(l / 2.0, b, zu),
+                -y,
+                x,
+                l / 2.0 + ext,
+                hu,
+                material,
+            ),
+            rect(
+                Vec3::new(l + ext / 2.0, b / 2.0, h / 2.0),
+                -z,
+                x,
+                ext / 2.0,
+                b / 2.0,
+                material,
+            ),
             // top plate
-            rect(Vec3::new(l / 2.0, b / 2.0, plate_z_m), -z, x, l / 2.0, b / 2.0, material),
+            rect(
+                Vec3::new(l / 2.0, b / 2.0, plate_z_m),
+                -z,
+                x,
+                l / 2.0,
+                b / 2.0,
+                material,
+            ),
         ];
         let f = first_index;
         let idx = ShearBoxWalls {
@@ -191,7 +263,10 @@ mod tests {
         assert_eq!(w[0].geometry.normal(), Vec3::z());
         assert_eq!(w[11].geometry.normal(), -Vec3::z());
         assert!((w[11].geometry.point().z - 0.25).abs() < 1e-15);
-        let bad = ShearBox { max_shear_m: 0.5, ..bx };
+        let bad = ShearBox {
+            max_shear_m: 0.5,
+            ..bx
+        };
         assert!(bad.validate().is_err());
     }
 }

@@ -13,6 +13,7 @@
 //! Sign convention everywhere: the normal `n` points from body `i` to body `j` (or to the wall);
 //! a law returns the force **on `j`** (the force on `i` is its opposite).
 
+pub mod bond;
 pub mod broad_phase;
 pub mod laws;
 pub mod narrow;

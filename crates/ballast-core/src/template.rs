@@ -112,6 +112,27 @@ pub struct MassProperties {
 }
 
 impl ClumpTemplate {
+    /// A template of bare spheres (`(centre_m, radius_m)`), mass properties from their union.
+    pub fn from_spheres(name: &str, spheres: &[([f64; 3], f64)]) -> Self {
+        Self {
+            name: name.into(),
+            spheres: spheres
+                .iter()
+                .map(|&(c, r)| TemplateSphere {
+                    center_m: c,
+                    radius_m: r,
+                })
+                .collect(),
+            volume_m3: None,
+            centroid_m: None,
+            inertia_per_density_m5: None,
+            frame: None,
+            fidelity: None,
+            source: None,
+            shape: None,
+        }
+    }
+
     /// Read and validate a template file; errors name the file.
     pub fn from_json_file(path: &Path) -> Result<Self, DataError> {
         let text = std::fs::read_to_string(path)
@@ -305,15 +326,8 @@ mod tests {
 
     fn tpl(spheres: Vec<TemplateSphere>) -> ClumpTemplate {
         ClumpTemplate {
-            name: "t".into(),
             spheres,
-            volume_m3: None,
-            centroid_m: None,
-            inertia_per_density_m5: None,
-            frame: None,
-            fidelity: None,
-            source: None,
-            shape: None,
+            ..ClumpTemplate::from_spheres("t", &[])
         }
     }
 

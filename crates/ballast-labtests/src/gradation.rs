@@ -68,7 +68,9 @@ impl Gradation {
                     return Err(at(format!("sieve_mm must increase ({d} after {d0})")));
                 }
                 if p < p0 {
-                    return Err(at(format!("percent_passing must not decrease ({p} after {p0})")));
+                    return Err(at(format!(
+                        "percent_passing must not decrease ({p} after {p0})"
+                    )));
                 }
             }
             points.push((d, p));

@@ -1,1 +1,28 @@
-//! ballast-labtests: Specimen preparation and lab-test scenes: direct shear.
+//! # ballast-labtests
+//!
+//! Specimen preparation and the direct shear test of railway ballast.
+//!
+//! - [`Gradation`]: sieve curves (`sieve_mm,percent_passing`) and sizes drawn from them.
+//! - [`scaling`]: a clump template scaled to an equal-volume sphere (lengths s, volume s³,
+//!   inertia s⁵).
+//! - [`DirectShearScene`]: the TOML scene (`deny_unknown_fields`, errors name the field).
+//! - [`prepare`]: rain placement, clump growth, settling, compaction to a target porosity →
+//!   a [`Specimen`] that can be saved and sheared again ([`Specimen::save`], [`Specimen::load`]).
+//! - [`DirectShearTest`]: consolidation and shearing with the servo plate; σn and τ on the
+//!   contact area (seed 001, Eq. 2–6); [`inertial_number`].
+//! - [`vci`]: the Void Contaminant Index both ways (seed 001 Eq. 1, seed 002 Eq. 2), fines
+//!   volume and count for a target VCI, coal and clay presets.
+
+mod direct_shear;
+mod gradation;
+pub mod prepare;
+pub mod scaling;
+pub mod scene;
+mod specimen;
+pub mod vci;
+
+pub use direct_shear::{d50_m, inertial_number, DirectShearTest, ShearState};
+pub use gradation::Gradation;
+pub use prepare::{prepare, Preparation};
+pub use scene::{DirectShearScene, Shape};
+pub use specimen::{specimen_from_world, BoxWorld, Specimen, SpecimenParticle};

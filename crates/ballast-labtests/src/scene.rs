@@ -156,7 +156,9 @@ impl DirectShearScene {
     /// Check every value; the error names the field.
     pub fn validate(&self) -> Result<(), String> {
         self.shear_box().validate()?;
-        self.ballast_material().validate().map_err(|e| e.to_string())?;
+        self.ballast_material()
+            .validate()
+            .map_err(|e| e.to_string())?;
         self.wall_material().validate().map_err(|e| e.to_string())?;
         let sp = &self.specimen;
         let (lo, hi) = REACHABLE_POROSITY;
@@ -174,7 +176,10 @@ impl DirectShearScene {
             }
         };
         pos("specimen.size_scale", sp.size_scale)?;
-        pos("specimen.precompaction_stress_pa", sp.precompaction_stress_pa)?;
+        pos(
+            "specimen.precompaction_stress_pa",
+            sp.precompaction_stress_pa,
+        )?;
         if !(sp.packing_friction.is_finite() && sp.packing_friction >= 0.0) {
             return Err(format!(
                 "specimen.packing_friction must be ≥ 0 (got {})",
@@ -188,16 +193,28 @@ impl DirectShearScene {
         pos("test.servo_max_speed_m_s", t.servo_max_speed_m_s)?;
         pos("test.output_every_m", t.output_every_m)?;
         if !(t.safety_factor > 0.0 && t.safety_factor <= 1.0) {
-            return Err(format!("test.safety_factor must be in (0, 1] (got {})", t.safety_factor));
+            return Err(format!(
+                "test.safety_factor must be in (0, 1] (got {})",
+                t.safety_factor
+            ));
         }
         if !(0.0..1.0).contains(&t.local_damping) {
-            return Err(format!("test.local_damping must be in [0, 1) (got {})", t.local_damping));
+            return Err(format!(
+                "test.local_damping must be in [0, 1) (got {})",
+                t.local_damping
+            ));
         }
         if !(t.servo_alpha > 0.0 && t.servo_alpha <= 1.0) {
-            return Err(format!("test.servo_alpha must be in (0, 1] (got {})", t.servo_alpha));
+            return Err(format!(
+                "test.servo_alpha must be in (0, 1] (got {})",
+                t.servo_alpha
+            ));
         }
         if !(t.plate_mass_kg.is_finite() && t.plate_mass_kg >= 0.0) {
-            return Err(format!("test.plate_mass_kg must be ≥ 0 (got {})", t.plate_mass_kg));
+            return Err(format!(
+                "test.plate_mass_kg must be ≥ 0 (got {})",
+                t.plate_mass_kg
+            ));
         }
         Ok(())
     }

@@ -29,6 +29,7 @@ impl World {
         let (b, s) = (&self.bodies, &self.spheres);
         let (params, laws) = (&self.pair_params, &self.laws);
         let c = &mut self.contacts;
+        c.ensure_live();
 
         // Sphere–sphere pairs.
         let n_chunks = c.pairs.len().div_ceil(CHUNK);
@@ -39,9 +40,10 @@ impl World {
         c.out
             .par_chunks_mut(CHUNK)
             .zip(c.hist.par_chunks_mut(CHUNK))
+            .zip(c.live.par_chunks_mut(CHUNK))
             .zip(stats.par_iter_mut())
             .enumerate()
-            .for_each(|(chunk, ((out, hist), st))| {
+            .for_each(|(chunk, (((out, hist), live), st))| {
                 let base = chunk * CHUNK;
                 for k in 0..out.len() {
                     let (i, j) = pairs[base + k];
@@ -50,10 +52,16 @@ impl World {
                     let Some(ov) =
                         sphere_sphere(Vec3::from(s.pos[i]), ri, Vec3::from(s.pos[j]), rj)
                     else {
-                        out[k] = PairOut::default();
-                        hist[k] = ContactHistory::default();
+                        // Not touching: the slot must read as default; it already does
+                        // unless it was live.
+                        if live[k] {
+                            out[k] = PairOut::default();
+                            hist[k] = ContactHistory::default();
+                            live[k] = false;
+                        }
                         continue;
                     };
+                    live[k] = true;
                     let (bi, bj) = (s.body[i] as usize, s.body[j] as usize);
                     let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
                     let vj = b.vel[bj] + b.omega[bj].cross(&(ov.point_m - b.pos[bj]));
@@ -182,10 +190,12 @@ impl World {
                 let mut t = Vec3::zeros();
                 let (mut fd, mut td) = (Vec3::zeros(), Vec3::zeros());
                 for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
-                    let o = &c.out[(e & !SIDE_J) as usize];
-                    if !o.active {
+                    let p = (e & !SIDE_J) as usize;
+                    // `live` equals `out[p].active` after the pair loop, and is dense.
+                    if !c.live[p] {
                         continue;
                     }
+                    let o = &c.out[p];
                     let (fk, mk, dk) = if e & SIDE_J != 0 {
                         (o.force, o.moment, o.damp_force)
                     } else {

@@ -11,6 +11,7 @@ use ballast_contact::{Law, PairParameters};
 use ballast_core::{Material, Vec3};
 use serde::{Deserialize, Serialize};
 
+use crate::bonds::BondSet;
 use crate::contacts::{ContactSet, PairOut};
 use crate::world::Scratch;
 use crate::{Bodies, EnergyLedger, Spheres, Wall, World};
@@ -35,6 +36,7 @@ pub struct WorldState {
     ledger: EnergyLedger,
     domain_m: Option<(Vec3, Vec3)>,
     max_overlap_fraction: f64,
+    bonds: BondSet,
 }
 
 impl World {
@@ -58,6 +60,7 @@ impl World {
             ledger: self.ledger,
             domain_m: self.domain_m,
             max_overlap_fraction: self.max_overlap_fraction,
+            bonds: self.bonds.clone(),
         }
     }
 
@@ -83,6 +86,7 @@ impl World {
             domain_m: s.domain_m,
             max_overlap_fraction: s.max_overlap_fraction,
             scratch: Scratch::default(),
+            bonds: s.bonds,
         };
         w.contacts.restore_outputs();
         w.update_sphere_positions();
@@ -97,6 +101,7 @@ impl ContactSet {
         self.out.clear();
         self.out.resize(self.pairs.len(), PairOut::default());
         self.wall_out.clear();
-        self.wall_out.resize(self.wall_pairs.len(), PairOut::default());
+        self.wall_out
+            .resize(self.wall_pairs.len(), PairOut::default());
     }
 }

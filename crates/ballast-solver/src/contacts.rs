@@ -39,6 +39,11 @@ pub(crate) struct ContactSet {
     pub hist: Vec<ContactHistory>,
     #[serde(skip)]
     pub out: Vec<PairOut>,
+    /// Per sphere pair: `out` or `hist` may differ from the default (after the pair loop of a
+    /// step: exactly `out[k].active`). A dense byte array, so the loops skip the (many) pairs
+    /// that do not touch without reading or writing their large `PairOut`.
+    #[serde(skip)]
+    pub live: Vec<bool>,
     /// Sphere–wall pairs (sphere, wall), sorted.
     pub wall_pairs: Vec<(u32, u32)>,
     pub wall_hist: Vec<ContactHistory>,
@@ -63,6 +68,27 @@ impl ContactSet {
         self.pairs.extend_from_slice(new_pairs);
         self.out.clear();
         self.out.resize(self.pairs.len(), PairOut::default());
+        self.live.clear();
+        self.live
+            .extend(self.hist.iter().map(|h| *h != ContactHistory::default()));
+    }
+
+    /// Make `out` and `live` match `pairs` (after a restore that did not set them).
+    pub fn ensure_live(&mut self) {
+        if self.out.len() != self.pairs.len() {
+            self.out.clear();
+            self.out.resize(self.pairs.len(), PairOut::default());
+            self.live.clear();
+        }
+        if self.live.len() != self.pairs.len() {
+            self.live.clear();
+            self.live.extend(
+                self.out
+                    .iter()
+                    .zip(&self.hist)
+                    .map(|(o, h)| o.active || *h != ContactHistory::default()),
+            );
+        }
     }
 
     /// Rebuild the sphere–wall candidates (gap < skin), carrying history.
@@ -188,9 +214,6 @@ mod tests {
         c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)]);
         c.rebuild_incidence(&[0, 1, 1], 2);
         assert_eq!(c.body_start, vec![0, 2, 6]);
-        assert_eq!(
-            c.body_inc,
-            vec![0, 1, SIDE_J, 1 | SIDE_J, 2, 2 | SIDE_J]
-        );
+        assert_eq!(c.body_inc, vec![0, 1, SIDE_J, 1 | SIDE_J, 2, 2 | SIDE_J]);
     }
 }

@@ -142,11 +142,15 @@ impl World {
                 let outside = domain.is_some_and(|(lo, hi)| {
                     x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z
                 });
-                let finite = x
-                    .iter()
-                    .chain(v.iter())
-                    .chain(w.iter())
-                    .all(|c| c.is_finite());
+                let finite = x.x.is_finite()
+                    & x.y.is_finite()
+                    & x.z.is_finite()
+                    & v.x.is_finite()
+                    & v.y.is_finite()
+                    & v.z.is_finite()
+                    & w.x.is_finite()
+                    & w.y.is_finite()
+                    & w.z.is_finite();
                 // A bad body poisons its slot; the ordered sum below finds it.
                 *d = if finite && !outside {
                     dissipated

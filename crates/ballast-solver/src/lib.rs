@@ -22,6 +22,7 @@
 
 mod accumulate;
 mod bodies;
+mod bonds;
 mod checkpoint;
 mod contacts;
 mod energy;
@@ -34,6 +35,7 @@ mod walls;
 mod world;
 
 pub use bodies::{Bodies, BodyDef, BodyShape, Spheres};
+pub use bonds::{Bond, BondRecord, BondSet};
 pub use checkpoint::WorldState;
 pub use energy::EnergyLedger;
 pub use error::SolverError;

@@ -5,6 +5,7 @@ use ballast_contact::{Law, PairParameters};
 use ballast_core::{Material, Vec3};
 
 use crate::bodies::push_body;
+use crate::bonds::BondSet;
 use crate::contacts::ContactSet;
 use crate::timestep::{critical_time_step, resolve, TimeStep};
 use crate::{Bodies, BodyDef, EnergyLedger, SolverError, Spheres, Wall, WallDef};
@@ -143,6 +144,7 @@ impl WorldBuilder {
             domain_m: self.domain_m,
             max_overlap_fraction: self.max_overlap_fraction,
             scratch: Scratch::default(),
+            bonds: BondSet::default(),
         };
         world.update_sphere_positions();
         world.update_contact_lists(true);
@@ -221,6 +223,7 @@ pub struct World {
     /// Overlap limit as a fraction of the smaller radius.
     pub max_overlap_fraction: f64,
     pub(crate) scratch: Scratch,
+    pub(crate) bonds: BondSet,
 }
 
 impl World {
@@ -230,6 +233,7 @@ impl World {
         self.update_contact_lists(false);
         self.compute_contact_forces()?;
         self.accumulate_forces();
+        self.apply_bond_forces();
         self.integrate()?;
         self.move_walls();
         self.step += 1;

@@ -18,14 +18,20 @@ fn quat(q: [f64; 4]) -> Quat {
 
 fn world_spheres(t: &ClumpTemplate, x: Vec3, q: Quat) -> Vec<(Vec3, f64)> {
     let c = Vec3::from(t.mass_properties().centroid_m);
-    t.spheres.iter().map(|s| (x + q * (Vec3::from(s.center_m) - c), s.radius_m)).collect()
+    t.spheres
+        .iter()
+        .map(|s| (x + q * (Vec3::from(s.center_m) - c), s.radius_m))
+        .collect()
 }
 
 /// Distance along `u` that gives a largest sphere overlap of `depth`.
 fn place(a: &[(Vec3, f64)], b0: &[(Vec3, f64)], u: Vec3, depth: f64) -> f64 {
     let max_overlap = |d: f64| {
         a.iter()
-            .flat_map(|&(ca, ra)| b0.iter().map(move |&(cb, rb)| ra + rb - (cb + u * d - ca).norm()))
+            .flat_map(|&(ca, ra)| {
+                b0.iter()
+                    .map(move |&(cb, rb)| ra + rb - (cb + u * d - ca).norm())
+            })
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let (mut lo, mut hi) = (0.0, 0.2);
@@ -69,18 +75,36 @@ fn forces(w: &mut World) -> ([Vec3; 2], [Vec3; 2], [Vec3; 2]) {
     w.step().unwrap();
     let x = [w.bodies.pos[0], w.bodies.pos[1]];
     w.step().unwrap();
-    (x, [w.bodies.force[0], w.bodies.force[1]], [w.bodies.torque[0], w.bodies.torque[1]])
+    (
+        x,
+        [w.bodies.force[0], w.bodies.force[1]],
+        [w.bodies.torque[0], w.bodies.torque[1]],
+    )
 }
 
 fn arb_template() -> impl Strategy<Value = Arc<ClumpTemplate>> {
-    prop::collection::vec(((-6e-3..6e-3f64, -6e-3..6e-3f64, -6e-3..6e-3f64), 3e-3..6e-3f64), 1..5).prop_map(|s| {
-        template("t", &s.into_iter().map(|((x, y, z), r)| ([x, y, z], r)).collect::<Vec<_>>())
+    prop::collection::vec(
+        (
+            (-6e-3..6e-3f64, -6e-3..6e-3f64, -6e-3..6e-3f64),
+            3e-3..6e-3f64,
+        ),
+        1..5,
+    )
+    .prop_map(|s| {
+        template(
+            "t",
+            &s.into_iter()
+                .map(|((x, y, z), r)| ([x, y, z], r))
+                .collect::<Vec<_>>(),
+        )
     })
 }
 
 fn arb_unit_quat() -> impl Strategy<Value = Quat> {
     (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
-        .prop_filter("non-zero", |(a, b, c, d)| a * a + b * b + c * c + d * d > 1e-3)
+        .prop_filter("non-zero", |(a, b, c, d)| {
+            a * a + b * b + c * c + d * d > 1e-3
+        })
         .prop_map(|(a, b, c, d)| quat([a, b, c, d]))
 }
 
@@ -103,7 +127,14 @@ fn arb_pair() -> impl Strategy<Value = Pair> {
             let a = world_spheres(&ta, Vec3::zeros(), qa);
             let b0 = world_spheres(&tb, Vec3::zeros(), qb);
             let d = place(&a, &b0, u, depth);
-            Pair { ta, tb, qa, qb, xb: u * d, v: [va, wa, vb, wb] }
+            Pair {
+                ta,
+                tb,
+                qa,
+                qb,
+                xb: u * d,
+                v: [va, wa, vb, wb],
+            }
         })
 }
 
@@ -141,7 +172,8 @@ proptest! {
 fn time_step_above_critical_is_refused_with_both_numbers() {
     let mut b = builder(vec![material("glass", 1e6, 1e6, 0.5, 0.0)], 1.0);
     b.bodies.push(BodyDef::sphere(0.01, 0, Vec3::zeros()));
-    b.bodies.push(BodyDef::sphere(0.002, 0, Vec3::new(0.1, 0.0, 0.0)));
+    b.bodies
+        .push(BodyDef::sphere(0.002, 0, Vec3::new(0.1, 0.0, 0.0)));
     let m = sphere_mass(0.002, 2500.0);
     let k = 0.5e6; // glass–glass in series
     let guaranteed = 0.2 * 2.0 * (m / k).sqrt();
@@ -152,7 +184,11 @@ fn time_step_above_critical_is_refused_with_both_numbers() {
     match b.build() {
         Err(e @ SolverError::TimeStepTooLarge { .. }) => {
             let text = e.to_string();
-            assert!(text.contains(&format!("{:e}", critical * 1.01)) && text.contains(&format!("{critical:e}")), "{text}");
+            assert!(
+                text.contains(&format!("{:e}", critical * 1.01))
+                    && text.contains(&format!("{critical:e}")),
+                "{text}"
+            );
         }
         other => panic!("expected a refusal, got {other:?}"),
     }
@@ -164,16 +200,34 @@ fn time_step_above_critical_is_refused_with_both_numbers() {
 fn a_run_that_goes_unstable_stops_and_says_where() {
     // Soft contact, fast approach: the overlap passes half a radius and the run stops.
     let mut b = builder(vec![material("soft", 10.0, 10.0, 0.5, 0.0)], 1e-4);
-    b.bodies.push(sphere_at(0.01, 0, Vec3::new(-0.0101, 0.0, 0.0), Vec3::new(5.0, 0.0, 0.0)));
-    b.bodies.push(sphere_at(0.01, 0, Vec3::new(0.0101, 0.0, 0.0), Vec3::new(-5.0, 0.0, 0.0)));
+    b.bodies.push(sphere_at(
+        0.01,
+        0,
+        Vec3::new(-0.0101, 0.0, 0.0),
+        Vec3::new(5.0, 0.0, 0.0),
+    ));
+    b.bodies.push(sphere_at(
+        0.01,
+        0,
+        Vec3::new(0.0101, 0.0, 0.0),
+        Vec3::new(-5.0, 0.0, 0.0),
+    ));
     let mut w = b.build().unwrap();
     let err = (0..1000).find_map(|_| w.step().err()).expect("must stop");
     let text = err.to_string();
-    assert!(text.contains("spheres 0 (body 0) and 1 (body 1)") && text.contains("overlap"), "{text}");
+    assert!(
+        text.contains("spheres 0 (body 0) and 1 (body 1)") && text.contains("overlap"),
+        "{text}"
+    );
     // a body leaving the domain is named too
     let mut b = builder(vec![material("glass", 1e6, 1e6, 0.5, 0.0)], 1e-5);
     b.domain_m = Some((Vec3::repeat(-1.0), Vec3::repeat(1.0)));
-    b.bodies.push(sphere_at(0.01, 0, Vec3::new(0.99, 0.0, 0.0), Vec3::new(10.0, 0.0, 0.0)));
+    b.bodies.push(sphere_at(
+        0.01,
+        0,
+        Vec3::new(0.99, 0.0, 0.0),
+        Vec3::new(10.0, 0.0, 0.0),
+    ));
     let mut w = b.build().unwrap();
     let err = (0..10_000).find_map(|_| w.step().err()).expect("must stop");
     assert!(err.to_string().contains("body 0 left the domain"), "{err}");

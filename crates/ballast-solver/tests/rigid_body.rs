@@ -24,7 +24,8 @@ fn racket() -> Arc<ClumpTemplate> {
 }
 
 fn free_clump(omega: Vec3, dt: f64) -> World {
-    let mut b = builder(vec![material("rock", 1e6, 1e6, 0.5, 0.0)], dt);
+    // soft material: nothing touches, and the critical step stays far above Δt
+    let mut b = builder(vec![material("rock", 1e3, 1e3, 0.5, 0.0)], dt);
     let mut d = BodyDef::clump(racket(), 0, Vec3::zeros(), Quat::identity());
     d.angular_velocity_rad_s = omega;
     b.bodies.push(d);

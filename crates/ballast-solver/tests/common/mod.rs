@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use ballast_contact::WallGeometry;
-use ballast_core::{ClumpTemplate, Material, TemplateSphere, Vec3};
+use ballast_core::{ClumpTemplate, Material, Vec3};
 use ballast_solver::timestep::TimeStep;
 use ballast_solver::{BodyDef, WallDef, WorldBuilder};
 
@@ -43,23 +43,7 @@ pub fn plane(point: Vec3, normal: Vec3, material: usize) -> WallDef {
 }
 
 pub fn template(name: &str, spheres: &[([f64; 3], f64)]) -> Arc<ClumpTemplate> {
-    Arc::new(ClumpTemplate {
-        name: name.into(),
-        spheres: spheres
-            .iter()
-            .map(|&(c, r)| TemplateSphere {
-                center_m: c,
-                radius_m: r,
-            })
-            .collect(),
-        volume_m3: None,
-        centroid_m: None,
-        inertia_per_density_m5: None,
-        frame: None,
-        fidelity: None,
-        source: None,
-        shape: None,
-    })
+    Arc::new(ClumpTemplate::from_spheres(name, spheres))
 }
 
 pub fn sphere_at(r: f64, mat: usize, x: Vec3, v: Vec3) -> BodyDef {

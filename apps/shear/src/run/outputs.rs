@@ -1,0 +1,104 @@
+//! Files of a direct shear run: state snapshots and `summary.json`.
+
+use std::path::Path;
+
+use ballast_core::snapshot::{write_bodies_csv, write_contacts_csv};
+use ballast_core::CurvePoint;
+use ballast_solver::World;
+use serde::Serialize;
+
+/// Shear strains (%) at which states are saved, with their labels; the end is saved as `end`.
+pub const STATE_STRAINS: [(f64, &str); 4] = [
+    (0.0, "strain_00pct"),
+    (3.0, "strain_03pct"),
+    (5.0, "strain_05pct"),
+    (10.0, "strain_10pct"),
+];
+
+/// Write `dir/states/<label>/{bodies.csv, contacts.csv, state.json}`.
+pub fn write_state(dir: &Path, label: &str, world: &World, at: &CurvePoint) -> Result<(), String> {
+    let d = dir.join("states").join(label);
+    std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
+    write_bodies_csv(&d.join("bodies.csv"), &world.snapshot_bodies()).map_err(|e| e.to_string())?;
+    write_contacts_csv(&d.join("contacts.csv"), &world.snapshot_contacts())
+        .map_err(|e| e.to_string())?;
+    let info = serde_json::json!({
+        "shear_displacement_mm": at.shear_displacement_mm,
+        "shear_strain_percent": at.shear_strain_percent,
+        "shear_stress_kpa": at.shear_stress_kpa,
+        "normal_stress_kpa": at.normal_stress_kpa,
+        "vertical_strain_percent": at.vertical_strain_percent,
+    });
+    let p = d.join("state.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&info).unwrap_or_default())
+        .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// kPa.
+    pub peak_shear_stress_kpa: f64,
+    /// %.
+    pub shear_strain_at_peak_percent: f64,
+    /// % (largest vertical strain, dilation positive).
+    pub max_dilation_percent: f64,
+    /// τ/σn at the peak.
+    pub peak_stress_ratio: f64,
+    /// Porosity of the specimen at the start of shearing.
+    pub porosity: f64,
+    /// Bodies.
+    pub clumps: usize,
+    /// Spheres of all bodies.
+    pub spheres: usize,
+    /// Steps of the shear stage (consolidation included).
+    pub steps: u64,
+    /// s.
+    pub time_step_s: f64,
+    /// Wall time of the whole run, s.
+    pub wall_seconds: f64,
+    /// I = γ̇·d50/√(σn/ρ).
+    pub inertial_number: f64,
+    /// Target σn, kPa.
+    pub normal_stress_kpa: f64,
+    /// Particle shape.
+    pub shape: String,
+    /// Shear velocity, m/s.
+    pub shear_velocity_m_s: f64,
+    /// Whether the run reached its shear displacement (false when stopped).
+    pub complete: bool,
+}
+
+/// Peak and max dilation of a curve: (τ_peak kPa, strain at peak %, ratio, max εv %).
+pub fn peak(curve: &[CurvePoint]) -> (f64, f64, f64, f64) {
+    let p = curve
+        .iter()
+        .max_by(|a, b| a.shear_stress_kpa.total_cmp(&b.shear_stress_kpa))
+        .copied()
+        .unwrap_or_default();
+    let dil = curve
+        .iter()
+        .map(|c| c.vertical_strain_percent)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let ratio = if p.normal_stress_kpa > 0.0 {
+        p.shear_stress_kpa / p.normal_stress_kpa
+    } else {
+        0.0
+    };
+    (
+        p.shear_stress_kpa,
+        p.shear_strain_percent,
+        ratio,
+        if dil.is_finite() { dil } else { 0.0 },
+    )
+}
+
+/// Write `summary.json`.
+pub fn write_summary(dir: &Path, s: &Summary) -> Result<(), String> {
+    let p = dir.join("summary.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(s).unwrap_or_default() + "\n",
+    )
+    .map_err(|e| format!("{}: {e}", p.display()))
+}

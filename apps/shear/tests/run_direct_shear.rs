@@ -1,0 +1,90 @@
+//! `shear run` end to end on a small scene: the files and their columns.
+
+use std::path::Path;
+use std::process::Command;
+
+#[test]
+fn run_writes_curve_summary_and_states() {
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
+    let quick = std::fs::read_to_string(fixtures.join("scenes/direct_shear_quick.toml")).unwrap();
+    let g = fixtures.join("gradations/wollongong_fresh.csv");
+    let t = fixtures.join("templates/ballast9");
+    let text = quick
+        .replace("length_m = 0.15", "length_m = 0.1")
+        .replace("width_m = 0.15", "width_m = 0.1")
+        .replace("height_m = 0.1 ", "height_m = 0.07 ")
+        .replace(
+            "shear_displacement_m = 0.0185",
+            "shear_displacement_m = 0.002",
+        )
+        .replace("../gradations/wollongong_fresh.csv", g.to_str().unwrap())
+        .replace("../templates/ballast9", t.to_str().unwrap());
+    let dir = std::env::temp_dir().join(format!("ballast_run_test_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("small.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = dir.join("out");
+    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--normal-stress",
+            "51kPa",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+    assert_eq!(
+        curve.lines().next().unwrap(),
+        "shear_displacement_mm,shear_strain_percent,shear_stress_kpa,normal_stress_kpa,vertical_displacement_mm,vertical_strain_percent"
+    );
+    assert!(curve.lines().count() > 5);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "peak_shear_stress_kpa",
+        "shear_strain_at_peak_percent",
+        "max_dilation_percent",
+        "peak_stress_ratio",
+        "porosity",
+        "clumps",
+        "spheres",
+        "steps",
+        "time_step_s",
+        "wall_seconds",
+        "inertial_number",
+        "normal_stress_kpa",
+    ] {
+        assert!(s.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert!((s["normal_stress_kpa"].as_f64().unwrap() - 51.0).abs() < 1e-9);
+    for label in ["strain_00pct", "end"] {
+        let d = out.join("states").join(label);
+        for f in ["bodies.csv", "contacts.csv", "state.json"] {
+            assert!(d.join(f).is_file(), "{}", d.join(f).display());
+        }
+    }
+    assert!(out.join("curve.svg").is_file());
+    assert!(out.join("specimen.json").is_file());
+    // A bad field is named.
+    std::fs::write(
+        &scene,
+        quick.replace("[walls]\n", "[walls]\nstiffness = 1\n"),
+    )
+    .unwrap();
+    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
+        .args(["run", scene.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(!st.status.success());
+    assert!(String::from_utf8_lossy(&st.stderr).contains("stiffness"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

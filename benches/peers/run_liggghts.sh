@@ -1,0 +1,27 @@
+#!/bin/sh
+# LIGGGHTS-PUBLIC 3.8 on the ballast bench sphere bed, 2 MPI ranks; prints the time per step.
+#
+#   benches/peers/run_liggghts.sh [steps] [bin|multi]
+#
+# Needs `liggghts` and `mpirun` (Debian: apt-get install liggghts openmpi-bin) and a release
+# build of `shear` (CARGO_TARGET_DIR honoured). Writes the bed with `shear bench --write-lammps`
+# when target/bench-bed-spheres-100000.data is missing (the settled bed is cached there too).
+set -eu
+steps=${1:-200}
+nstyle=${2:-bin}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+shear=${CARGO_TARGET_DIR:-target}/release/shear
+data=target/bench-bed-spheres-100000.data
+out=$("$shear" bench --clumps 0 --steps 0 --write-lammps "$data")
+dt=$(printf '%s\n' "$out" | sed -n 's/.*LIGGGHTS_DT=//p')
+skin=$(printf '%s\n' "$out" | sed -n 's/.*skin \([0-9.e+-]*\) m.*/\1/p')
+echo "bed: $data, dt = $dt s, skin = $skin m, $steps steps, neighbor $nstyle, 2 MPI ranks"
+log=target/liggghts-bed.log
+mpirun -np 2 --allow-run-as-root --oversubscribe liggghts -echo none -screen none \
+    -log "$log" -in benches/peers/liggghts_bed.in \
+    -var data "$data" -var dt "$dt" -var skin "$skin" -var steps "$steps" -var nstyle "$nstyle"
+# The second "Loop time" is the timed run.
+loop=$(grep "^Loop time" "$log" | tail -1)
+echo "$loop"
+printf '%s\n' "$loop" | awk '{t=$4; n=$9; a=$12; printf "LIGGGHTS 2 ranks: %.4f s per step, %.3e sphere-steps/s\n", t/n, a*n/t}'

@@ -1,0 +1,246 @@
+//! The shear stage: consolidation under the servo, then the lower half moves at constant
+//! velocity while the servo holds σn (seed 001, Eq. 2–6, on the contact area (L − δ)·B).
+
+use ballast_boundary::stress::{contact_area_m2, normal_force_n};
+use ballast_boundary::{ServoPlate, ShearBox, ShearBoxWalls};
+use ballast_core::CurvePoint;
+use ballast_solver::World;
+
+use crate::prepare::{pair_kn, plate_contacts};
+use crate::scene::DirectShearScene;
+use crate::specimen::{BoxWorld, Specimen};
+
+/// Standard gravity, m/s².
+const G: f64 = 9.81;
+
+/// A direct shear test in progress.
+pub struct DirectShearTest {
+    /// The world.
+    pub world: World,
+    /// Box walls.
+    pub walls: ShearBoxWalls,
+    /// Box geometry.
+    pub shear_box: ShearBox,
+    /// The servo of the top plate.
+    pub servo: ServoPlate,
+    /// Velocity of the lower half, m/s.
+    pub shear_velocity_m_s: f64,
+    /// Weight of the plate, N.
+    pub plate_weight_n: f64,
+    /// Plate height when shearing started (reference of the vertical displacement), m.
+    pub plate_start_z_m: f64,
+    /// Specimen height when shearing started, m.
+    pub specimen_height_m: f64,
+    /// d50 of the specimen by mass, m.
+    pub d50_m: f64,
+    /// Particle density, kg/m³.
+    pub density_kg_m3: f64,
+    contacts: usize,
+    upper_weight_n: f64,
+    steps: u64,
+}
+
+/// One step's measurement.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShearState {
+    /// δ, m.
+    pub shear_displacement_m: f64,
+    /// τ, Pa.
+    pub shear_stress_pa: f64,
+    /// σn, Pa.
+    pub normal_stress_pa: f64,
+    /// Plate rise since shearing started, m (dilation positive).
+    pub vertical_displacement_m: f64,
+}
+
+impl ShearState {
+    /// As a curve row (strains on box length L and specimen height h).
+    pub fn curve_point(&self, length_m: f64, height_m: f64) -> CurvePoint {
+        CurvePoint {
+            shear_displacement_mm: self.shear_displacement_m * 1e3,
+            shear_strain_percent: 100.0 * self.shear_displacement_m / length_m,
+            shear_stress_kpa: self.shear_stress_pa * 1e-3,
+            normal_stress_kpa: self.normal_stress_pa * 1e-3,
+            vertical_displacement_mm: self.vertical_displacement_m * 1e3,
+            vertical_strain_percent: 100.0 * self.vertical_displacement_m / height_m,
+        }
+    }
+}
+
+/// d50 by mass of the specimen's equal-volume spheres, m.
+pub fn d50_m(specimen: &Specimen) -> f64 {
+    let mut d: Vec<(f64, f64)> = specimen
+        .particles
+        .iter()
+        .map(|p| {
+            let v = match p.template {
+                Some(t) => specimen.templates[t].mass_properties().volume_m3 * p.scale.powi(3),
+                None => 4.0 / 3.0 * std::f64::consts::PI * p.scale.powi(3),
+            };
+            ((6.0 * v / std::f64::consts::PI).cbrt(), v)
+        })
+        .collect();
+    d.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = d.iter().map(|x| x.1).sum();
+    let mut acc = 0.0;
+    for (di, v) in d {
+        acc += v;
+        if acc >= 0.5 * total {
+            return di;
+        }
+    }
+    0.0
+}
+
+/// Inertial number I = γ̇·d50/√(σn/ρ), with γ̇ = v/h (shear velocity over specimen height).
+pub fn inertial_number(
+    shear_velocity_m_s: f64,
+    height_m: f64,
+    d50_m: f64,
+    normal_stress_pa: f64,
+    density_kg_m3: f64,
+) -> f64 {
+    shear_velocity_m_s / height_m * d50_m / (normal_stress_pa / density_kg_m3).sqrt()
+}
+
+impl DirectShearTest {
+    /// Build the test of `scene` on `specimen` (its own friction, damping and time step).
+    pub fn new(scene: &DirectShearScene, specimen: &Specimen) -> Result<Self, String> {
+        let bx = scene.shear_box();
+        let t = &scene.test;
+        let bw = BoxWorld {
+            ballast: scene.ballast_material(),
+            walls: scene.wall_material(),
+            shear_box: bx,
+            local_damping: t.local_damping,
+            safety_factor: t.safety_factor,
+        };
+        let (world, walls) = bw.build(specimen.body_defs(), specimen.plate_z_m)?;
+        let servo = ServoPlate {
+            target_stress_pa: t.normal_stress_pa,
+            alpha: t.servo_alpha,
+            max_speed_m_s: t.servo_max_speed_m_s,
+            contact_stiffness_n_m: pair_kn(&world),
+        };
+        let mut s = Self {
+            world,
+            walls,
+            shear_box: bx,
+            servo,
+            shear_velocity_m_s: t.shear_velocity_m_s,
+            plate_weight_n: t.plate_mass_kg * G,
+            plate_start_z_m: specimen.plate_z_m,
+            specimen_height_m: specimen.plate_z_m,
+            d50_m: d50_m(specimen),
+            density_kg_m3: scene.ballast.density_kg_m3,
+            contacts: 0,
+            upper_weight_n: 0.0,
+            steps: 0,
+        };
+        s.update_slow();
+        Ok(s)
+    }
+
+    fn update_slow(&mut self) {
+        self.contacts = plate_contacts(&self.world, &self.walls);
+        let plane = 0.5 * self.shear_box.height_m;
+        let b = &self.world.bodies;
+        self.upper_weight_n = (0..b.len())
+            .filter(|&k| b.pos[k].z > plane)
+            .map(|k| b.mass[k] * G)
+            .sum();
+    }
+
+    /// Measurement at the last step.
+    pub fn state(&self) -> ShearState {
+        let f = self.walls.measure(&self.world, &self.shear_box);
+        let bx = &self.shear_box;
+        let area = contact_area_m2(bx.length_m, bx.width_m, f.shear_displacement_m);
+        let fnorm = normal_force_n(f.plate_load_n, self.upper_weight_n, self.plate_weight_n);
+        ShearState {
+            shear_displacement_m: f.shear_displacement_m,
+            shear_stress_pa: f.shear_force_n / area,
+            normal_stress_pa: fnorm / area,
+            vertical_displacement_m: f.plate_z_m - self.plate_start_z_m,
+        }
+    }
+
+    /// One step: servo update of the plate, lower half at `shear_velocity` (0 while
+    /// consolidating).
+    pub fn step(&mut self, shearing: bool) -> Result<ShearState, String> {
+        if self.steps.is_multiple_of(50) {
+            self.update_slow();
+        }
+        let st = self.state();
+        let bx = &self.shear_box;
+        let area = contact_area_m2(bx.length_m, bx.width_m, st.shear_displacement_m);
+        let v = self
+            .servo
+            .velocity_m_s(st.normal_stress_pa, area, self.contacts, self.world.dt_s);
+        self.walls.set_plate_velocity(&mut self.world, v);
+        let vx = if shearing {
+            self.shear_velocity_m_s
+        } else {
+            0.0
+        };
+        self.walls.set_lower_velocity(&mut self.world, vx);
+        self.world.step().map_err(|e| e.to_string())?;
+        self.steps += 1;
+        Ok(self.state())
+    }
+
+    /// Consolidate under the servo until σn stays within 1 % of the target for 1000 steps (at
+    /// most `max_steps`); the plate height then becomes the reference of the vertical
+    /// displacement. Returns the steps taken.
+    pub fn consolidate(&mut self, max_steps: u64) -> Result<u64, String> {
+        let target = self.servo.target_stress_pa;
+        let mut calm = 0;
+        let mut n = 0;
+        while n < max_steps && calm < 1000 {
+            let s = self.step(false)?;
+            n += 1;
+            if (s.normal_stress_pa - target).abs() < 0.01 * target {
+                calm += 1;
+            } else {
+                calm = 0;
+            }
+        }
+        self.plate_start_z_m = self.walls.plate_z_m(&self.world);
+        self.specimen_height_m = self.plate_start_z_m;
+        Ok(n)
+    }
+
+    /// Steps needed to shear to `displacement_m`.
+    pub fn steps_for(&self, displacement_m: f64) -> u64 {
+        (displacement_m / (self.shear_velocity_m_s * self.world.dt_s)).ceil() as u64
+    }
+
+    /// Inertial number of the test at its target σn.
+    pub fn inertial_number(&self) -> f64 {
+        inertial_number(
+            self.shear_velocity_m_s,
+            self.specimen_height_m,
+            self.d50_m,
+            self.servo.target_stress_pa,
+            self.density_kg_m3,
+        )
+    }
+
+    /// Porosity now, 1 − V_solid/(L·B·plate height).
+    pub fn porosity(&self) -> f64 {
+        let v: f64 = self.world.bodies.volume.iter().sum();
+        let bx = &self.shear_box;
+        1.0 - v / (bx.length_m * bx.width_m * self.walls.plate_z_m(&self.world))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn inertial_number_formula() {
+        // v = 0.01 m/s over 0.2 m, d50 = 0.025 m, 51 kPa, 2700 kg/m³.
+        let i = inertial_number(0.01, 0.2, 0.025, 51e3, 2700.0);
+        assert!((i - 0.05 * 0.025 / (51e3f64 / 2700.0).sqrt()).abs() < 1e-15);
+    }
+}

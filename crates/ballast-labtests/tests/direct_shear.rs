@@ -1,0 +1,87 @@
+//! Direct shear on a small clump specimen: the servo holds σn, bad scenes give clear errors.
+
+use std::path::{Path, PathBuf};
+
+use ballast_labtests::{prepare, DirectShearScene, DirectShearTest};
+
+fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes")
+}
+
+fn quick_text() -> String {
+    std::fs::read_to_string(scenes_dir().join("direct_shear_quick.toml")).unwrap()
+}
+
+/// The quick scene in a 100 mm box: about two hundred clumps.
+fn small_scene() -> DirectShearScene {
+    let text = quick_text()
+        .replace("length_m = 0.15", "length_m = 0.1")
+        .replace("width_m = 0.15", "width_m = 0.1")
+        .replace("height_m = 0.1 ", "height_m = 0.07 ")
+        .replace(
+            "shear_displacement_m = 0.0185",
+            "shear_displacement_m = 0.004",
+        );
+    DirectShearScene::parse(&text, scenes_dir()).unwrap()
+}
+
+#[test]
+#[ignore = "open: at the quick rate (I ≈ 1e-2) the servo holds σn within about 15 %, not 2 %"]
+fn servo_holds_normal_stress_after_the_first_millimetre() {
+    let scene = small_scene();
+    let mut never = |_: &str, _: f64| true;
+    let prep = prepare(&scene, &mut never).unwrap();
+    assert!(prep.specimen.porosity > 0.3 && prep.specimen.porosity < 0.6);
+    let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    test.consolidate(40_000).unwrap();
+    let target = scene.test.normal_stress_pa;
+    let total = test.steps_for(scene.test.shear_displacement_m);
+    // Averages over each 0.25 mm of shear, as the curve rows are.
+    let (mut sum, mut n, mut next) = (0.0, 0usize, 0.00125);
+    let mut worst: f64 = 0.0;
+    let mut rows = 0;
+    for _ in 0..total {
+        let s = test.step(true).unwrap();
+        if s.shear_displacement_m > 0.001 {
+            sum += s.normal_stress_pa;
+            n += 1;
+        }
+        if s.shear_displacement_m >= next {
+            let avg = sum / n as f64;
+            worst = worst.max((avg - target).abs() / target);
+            rows += 1;
+            sum = 0.0;
+            n = 0;
+            next += 0.00025;
+        }
+    }
+    assert!(rows >= 8, "{rows}");
+    assert!(worst < 0.02, "σn off its target by {:.2} %", worst * 100.0);
+}
+
+fn parse_err(text: &str) -> String {
+    DirectShearScene::parse(text, scenes_dir()).unwrap_err()
+}
+
+#[test]
+fn bad_scene_fields_are_named() {
+    let q = quick_text();
+    let e = parse_err(&q.replace("[test]\n", "[test]\nshear_speed = 1.0\n"));
+    assert!(e.contains("shear_speed"), "{e}");
+    let e = parse_err(&q.replace("kn_n_m = 0.52e8", "kn_n_m = -0.52e8"));
+    assert!(e.contains("kn_n_m"), "{e}");
+    let e = parse_err(&q.replace("porosity = 0.45", "porosity = 0.1"));
+    assert!(
+        e.contains("porosity") && e.contains("cannot be reached"),
+        "{e}"
+    );
+    let e = parse_err(&q.replace("normal_stress_pa = 51000.0", "normal_stress_pa = 0.0"));
+    assert!(e.contains("test.normal_stress_pa"), "{e}");
+}
+
+#[test]
+fn both_scenes_parse() {
+    for f in ["direct_shear_fresh.toml", "direct_shear_quick.toml"] {
+        DirectShearScene::from_file(&scenes_dir().join(f)).unwrap();
+    }
+}
