@@ -9,6 +9,7 @@ use ballast_core::Vec3;
 use rayon::prelude::*;
 
 use crate::contacts::{PairOut, SIDE_J};
+use crate::integrate::ordered_sum;
 use crate::{SolverError, World};
 
 /// Pairs per parallel work item; fixed, so chunk sums do not depend on the thread count.
@@ -17,7 +18,6 @@ pub(crate) const CHUNK: usize = 1024;
 /// Per-chunk results of the pair loop.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ChunkStats {
-    friction_j: f64,
     worst_fraction: f64,
     worst_pair: u32,
 }
@@ -76,7 +76,6 @@ impl World {
                     };
                     let idx = s.material[i] as usize * nm + s.material[j] as usize;
                     let f = laws[idx].force(&params[idx], &kin, &mut hist[k]);
-                    st.friction_j += f.friction_dissipated_j;
                     let frac = ov.depth_m / ri.min(rj);
                     if frac > st.worst_fraction {
                         st.worst_fraction = frac;
@@ -87,6 +86,7 @@ impl World {
                         point: ov.point_m,
                         moment: f.moment_on_j_n_m,
                         damp_force: f.damping_force_on_j_n,
+                        friction: f.friction_dissipated_j,
                         normal_force: f.normal_force_n,
                         depth: ov.depth_m,
                         active: true,
@@ -95,7 +95,6 @@ impl World {
             });
         let mut worst = (0.0, 0u32, false);
         for st in stats.iter() {
-            self.ledger.friction_dissipated_j += st.friction_j;
             if st.worst_fraction > worst.0 {
                 worst = (st.worst_fraction, st.worst_pair, false);
             }
@@ -124,7 +123,6 @@ impl World {
             };
             let idx = s.material[si] as usize * nm + wall.material as usize;
             let f = laws[idx].force(&params[idx], &kin, &mut c.wall_hist[k]);
-            self.ledger.friction_dissipated_j += f.friction_dissipated_j;
             if ov.depth_m / r > worst.0 {
                 worst = (ov.depth_m / r, k as u32, true);
             }
@@ -133,6 +131,7 @@ impl World {
                 point: ov.point_m,
                 moment: f.moment_on_j_n_m,
                 damp_force: f.damping_force_on_j_n,
+                friction: f.friction_dissipated_j,
                 normal_force: f.normal_force_n,
                 depth: ov.depth_m,
                 active: true,
@@ -178,17 +177,24 @@ impl World {
         let damp = &mut self.scratch.damp;
         damp.clear();
         damp.resize(n, (Vec3::zeros(), Vec3::zeros()));
+        // Slip energy is summed per body (half of each body–body contact, all of a wall
+        // contact), then over bodies in fixed chunks: the total does not depend on which
+        // non-touching candidates the neighbour list happens to hold (restarts stay exact).
+        let friction = &mut self.scratch.friction;
+        friction.clear();
+        friction.resize(n, 0.0);
         b.force
             .par_iter_mut()
             .zip(b.torque.par_iter_mut())
-            .zip(damp.par_iter_mut())
+            .zip(damp.par_iter_mut().zip(friction.par_iter_mut()))
             .enumerate()
             .with_min_len(1024)
-            .for_each(|(k, ((force, torque), damp))| {
+            .for_each(|(k, ((force, torque), (damp, slip)))| {
                 let x = pos[k];
                 let mut f = g * mass[k];
                 let mut t = Vec3::zeros();
                 let (mut fd, mut td) = (Vec3::zeros(), Vec3::zeros());
+                let mut fr = 0.0;
                 for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
                     let p = (e & !SIDE_J) as usize;
                     // `live` equals `out[p].active` after the pair loop, and is dense.
@@ -205,6 +211,7 @@ impl World {
                     t += (o.point - x).cross(&fk) + mk;
                     fd += dk;
                     td += (o.point - x).cross(&dk);
+                    fr += 0.5 * o.friction;
                 }
                 for &e in &c.body_wall_inc
                     [c.body_wall_start[k] as usize..c.body_wall_start[k + 1] as usize]
@@ -218,11 +225,14 @@ impl World {
                     t += (o.point - x).cross(&fk) - o.moment;
                     fd -= o.damp_force;
                     td -= (o.point - x).cross(&o.damp_force);
+                    fr += o.friction;
                 }
                 *force = f;
                 *torque = t;
                 *damp = (fd, td);
+                *slip = fr;
             });
+        self.ledger.friction_dissipated_j += ordered_sum(&self.scratch.friction, &mut self.scratch.partial);
         for w in &mut self.walls {
             w.force_n = Vec3::zeros();
         }

@@ -25,6 +25,8 @@ pub(crate) struct PairOut {
     pub normal_force: f64,
     /// Dashpot part of `force`, N.
     pub damp_force: Vec3,
+    /// Energy dissipated by slip in this contact this step, J.
+    pub friction: f64,
     /// Overlap depth, m.
     pub depth: f64,
     /// Whether the pair overlapped this step.

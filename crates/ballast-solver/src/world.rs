@@ -185,6 +185,8 @@ pub(crate) struct Scratch {
     pub partial: Vec<f64>,
     /// Dashpot force and torque on each body this step.
     pub damp: Vec<(Vec3, Vec3)>,
+    /// Slip energy booked to each body this step.
+    pub friction: Vec<f64>,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only

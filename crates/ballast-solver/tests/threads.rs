@@ -138,8 +138,17 @@ struct State {
 }
 
 fn run(b: &WorldBuilder) -> State {
+    run_with_restart(b, None)
+}
+
+/// Run STEPS steps; with `restart_at`, save the state there and continue from the copy (the
+/// neighbour lists are rebuilt, so they differ from the uninterrupted run's).
+fn run_with_restart(b: &WorldBuilder, restart_at: Option<usize>) -> State {
     let mut w: World = b.build().expect("scene builds");
-    for _ in 0..STEPS {
+    for k in 0..STEPS {
+        if restart_at == Some(k) {
+            w = World::from_state(w.save_state());
+        }
         w.step().expect("step");
     }
     let mut bits = Vec::new();
@@ -175,7 +184,7 @@ fn run(b: &WorldBuilder) -> State {
     );
     State {
         bits,
-        rebuilds: w.rebuilds(),
+        rebuilds: if restart_at.is_some() { 0 } else { w.rebuilds() },
         contacts: w.snapshot_contacts().len(),
     }
 }
@@ -212,4 +221,7 @@ fn same_bits_for_one_and_two_threads_and_run_to_run() {
     assert!(one.rebuilds > 1, "no neighbour-list rebuild happened");
     assert!(one == two, "1 and 2 threads differ");
     assert!(two == two_again, "two runs in the same pool differ");
+    // A restart from a saved state continues to the same bits.
+    let restarted = run_with_restart(&b, Some(STEPS / 2 + 7));
+    assert!(restarted.bits == one.bits, "restart changed the result");
 }
