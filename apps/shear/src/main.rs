@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 mod analyze;
 mod bench;
+mod checkpoint;
 mod outputs;
 mod progress;
 mod run;
@@ -26,8 +27,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
-    /// Continue a `simulate` run from a checkpoint, bit-identical to the uninterrupted run.
-    Resume(simulate::ResumeArgs),
+    /// Continue a `simulate` or `run` from a checkpoint, bit-identical to the uninterrupted run.
+    Resume(checkpoint::ResumeArgs),
     /// Micromechanics and curve analysis of saved states and runs.
     Analyze(analyze::AnalyzeArgs),
     /// Kernel speed on standard beds (sphere-steps per second).
@@ -39,7 +40,7 @@ fn main() {
     let result = match cli.command {
         Command::Run(a) => run::run(a),
         Command::Simulate(a) => simulate::run(a),
-        Command::Resume(a) => simulate::resume(a),
+        Command::Resume(a) => checkpoint::resume(a),
         Command::Bench(a) => bench::run(a),
         Command::Analyze(a) => analyze::run(a),
     };

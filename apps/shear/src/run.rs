@@ -14,11 +14,15 @@ use std::time::Instant;
 use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
-use ballast_labtests::{prepare, DirectShearScene, DirectShearTest, Shape, Specimen};
+use ballast_labtests::{
+    prepare, DirectShearSaved, DirectShearScene, DirectShearTest, Shape, Specimen,
+};
 use clap::Args;
+use serde::{Deserialize, Serialize};
 
+use crate::checkpoint::Checkpoint;
 use crate::progress::{Progress, StopFlag};
-use outputs::{peak, write_state, write_summary, Summary, STATE_STRAINS};
+use outputs::{peak, write_state, write_summary, Recorders, Summary, STATE_STRAINS};
 
 /// The built-in quick scene (a half-size box, same physics as `direct_shear_fresh.toml`).
 const QUICK_SCENE: &str = include_str!("../../../fixtures/scenes/direct_shear_quick.toml");
@@ -49,6 +53,17 @@ pub struct RunArgs {
     /// Also run at half the shear rate on the same specimen and report the peak difference.
     #[arg(long)]
     pub rate_check: bool,
+    /// Record the shear stage as MCAP (Foxglove): spheres, force chains, walls and the curve
+    /// channels (stresses, strains, servo error).
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Write ParaView files of the shear stage (one per curve row) to this directory.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Write a checkpoint every this many shear steps (DIR/checkpoints/step_N.ckpt);
+    /// `shear resume` continues it bit-identically.
+    #[arg(long)]
+    pub checkpoint_every: Option<u64>,
 }
 
 /// The scene with the command-line overrides.
@@ -123,7 +138,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         }
     };
     specimen.save(&out.join("specimen.json"))?;
-    let summary = shear(&scene, &specimen, out, &stop, started)?;
+    let opts = StageOutputs {
+        record: args.record.clone(),
+        vtk: args.vtk.clone(),
+        checkpoint_every: args.checkpoint_every,
+    };
+    let summary = shear(&scene, &specimen, out, &stop, started, &opts)?;
     println!(
         "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
         summary.peak_shear_stress_kpa,
@@ -138,7 +158,14 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         slow.test.shear_velocity_m_s *= 0.5;
         let dir = out.join("half_rate");
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        let s2 = shear(&slow, &specimen, &dir, &stop, Instant::now())?;
+        let s2 = shear(
+            &slow,
+            &specimen,
+            &dir,
+            &stop,
+            Instant::now(),
+            &StageOutputs::default(),
+        )?;
         let diff = (summary.peak_shear_stress_kpa - s2.peak_shear_stress_kpa)
             / s2.peak_shear_stress_kpa
             * 100.0;
@@ -175,6 +202,40 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// Recording and checkpoint options of a shear stage.
+#[derive(Debug, Clone, Default)]
+pub struct StageOutputs {
+    /// MCAP recording path.
+    pub record: Option<PathBuf>,
+    /// ParaView directory.
+    pub vtk: Option<PathBuf>,
+    /// Checkpoint every this many shear steps.
+    pub checkpoint_every: Option<u64>,
+}
+
+/// Where the shear stage is: everything besides the test itself that a restart needs.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ShearProgress {
+    curve: Vec<CurvePoint>,
+    acc: (f64, f64, usize),
+    next_row: f64,
+    next_state: usize,
+    k: u64,
+    steps: u64,
+    total: u64,
+    inertial: f64,
+    wall_seconds_before: f64,
+}
+
+/// A checkpoint of `shear run`: scene, specimen, test and progress.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RunCheckpoint {
+    scene: DirectShearScene,
+    specimen: Specimen,
+    test: DirectShearSaved,
+    progress: ShearProgress,
+}
+
 /// Consolidate and shear `specimen` under `scene`, writing the outputs in `out`.
 fn shear(
     scene: &DirectShearScene,
@@ -182,65 +243,139 @@ fn shear(
     out: &Path,
     stop: &StopFlag,
     started: Instant,
+    opts: &StageOutputs,
 ) -> Result<Summary, String> {
     let mut test = DirectShearTest::new(scene, specimen)?;
     let consolidation_max = ((0.05 / test.world.dt_s) as u64).min(40_000);
-    let mut steps = test.consolidate(consolidation_max)?;
-    let bx = test.shear_box;
-    let h = test.specimen_height_m;
+    let steps = test.consolidate(consolidation_max)?;
     let total = test.steps_for(scene.test.shear_displacement_m);
     let inertial = test.inertial_number();
     eprintln!(
         "shearing at {} m/s: Δt = {:.2e} s, {} steps, I = {:.1e}",
         test.shear_velocity_m_s, test.world.dt_s, total, inertial
     );
+    let progress = ShearProgress {
+        curve: Vec::new(),
+        acc: (0.0, 0.0, 0),
+        next_row: 0.0,
+        next_state: 0,
+        k: 0,
+        steps,
+        total,
+        inertial,
+        wall_seconds_before: 0.0,
+    };
+    shear_loop(scene, specimen, out, stop, started, opts, test, progress)
+}
+
+/// Continue a `shear run` from its checkpoint.
+pub fn resume_from(ckpt: RunCheckpoint, out: &Path, opts: &StageOutputs) -> Result<(), String> {
+    let started = Instant::now();
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let test = DirectShearTest::from_state(ckpt.test);
+    eprintln!(
+        "resuming the shear stage at step {} of {}",
+        ckpt.progress.k, ckpt.progress.total
+    );
+    let stop = StopFlag::install();
+    let summary = shear_loop(
+        &ckpt.scene,
+        &ckpt.specimen,
+        out,
+        &stop,
+        started,
+        opts,
+        test,
+        ckpt.progress,
+    )?;
+    println!("curve:    {}", out.join("curve.csv").display());
+    if !summary.complete {
+        return Err("stopped before the end; what was written is kept".into());
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn shear_loop(
+    scene: &DirectShearScene,
+    specimen: &Specimen,
+    out: &Path,
+    stop: &StopFlag,
+    started: Instant,
+    opts: &StageOutputs,
+    mut test: DirectShearTest,
+    mut pr: ShearProgress,
+) -> Result<Summary, String> {
+    let bx = test.shear_box;
+    let h = test.specimen_height_m;
+    let total = pr.total;
+    let mut rec = Recorders::open(opts)?;
     let bar = Progress::new(total, "shearing");
-    let mut curve: Vec<CurvePoint> = Vec::new();
-    let mut acc = (0.0, 0.0, 0usize);
-    let mut next_row = 0.0;
-    let mut next_state = 0;
     let every = scene.test.output_every_m;
+    let target_kpa = scene.test.normal_stress_pa * 1e-3;
     let mut complete = true;
-    for k in 0..total {
+    while pr.k < total {
         if stop.requested() {
             complete = false;
             break;
         }
+        let k = pr.k;
         let s = test.step(true)?;
-        steps += 1;
-        acc.0 += s.shear_stress_pa;
-        acc.1 += s.normal_stress_pa;
-        acc.2 += 1;
-        if s.shear_displacement_m >= next_row || k + 1 == total {
+        pr.k += 1;
+        pr.steps += 1;
+        pr.acc.0 += s.shear_stress_pa;
+        pr.acc.1 += s.normal_stress_pa;
+        pr.acc.2 += 1;
+        if s.shear_displacement_m >= pr.next_row || k + 1 == total {
             let mut avg = s;
-            avg.shear_stress_pa = acc.0 / acc.2 as f64;
-            avg.normal_stress_pa = acc.1 / acc.2 as f64;
-            acc = (0.0, 0.0, 0);
+            avg.shear_stress_pa = pr.acc.0 / pr.acc.2 as f64;
+            avg.normal_stress_pa = pr.acc.1 / pr.acc.2 as f64;
+            pr.acc = (0.0, 0.0, 0);
             let p = avg.curve_point(bx.length_m, h);
-            curve.push(p);
-            next_row += every;
-            if curve.len().is_multiple_of(20) {
-                write_curve_csv(&out.join("curve.csv"), &curve).map_err(|e| e.to_string())?;
+            pr.curve.push(p);
+            pr.next_row += every;
+            if pr.curve.len().is_multiple_of(20) {
+                write_curve_csv(&out.join("curve.csv"), &pr.curve).map_err(|e| e.to_string())?;
                 bar.message(format!(
                     "τ {:.1} kPa, σn {:.1} kPa",
                     p.shear_stress_kpa, p.normal_stress_kpa
                 ));
             }
-            while next_state < STATE_STRAINS.len()
-                && p.shear_strain_percent >= STATE_STRAINS[next_state].0
+            rec.write(&test.world, &p, target_kpa)?;
+            while pr.next_state < STATE_STRAINS.len()
+                && p.shear_strain_percent >= STATE_STRAINS[pr.next_state].0
             {
-                write_state(out, STATE_STRAINS[next_state].1, &test.world, &p)?;
-                next_state += 1;
+                write_state(out, STATE_STRAINS[pr.next_state].1, &test.world, &p)?;
+                pr.next_state += 1;
             }
         }
-        if k % 500 == 0 {
+        if let Some(n) = opts.checkpoint_every {
+            if n > 0 && pr.k.is_multiple_of(n) && pr.k < total {
+                let ckpt = RunCheckpoint {
+                    scene: scene.clone(),
+                    specimen: specimen.clone(),
+                    test: test.save_state(),
+                    progress: ShearProgress {
+                        wall_seconds_before: pr.wall_seconds_before
+                            + started.elapsed().as_secs_f64(),
+                        ..pr.clone()
+                    },
+                };
+                crate::checkpoint::save(out, pr.k, Checkpoint::DirectShear(Box::new(ckpt)))?;
+            }
+        }
+        if k.is_multiple_of(500) {
             bar.set(k);
         }
     }
     bar.finish();
+    rec.finish()?;
+    let curve = &pr.curve;
+    let steps = pr.steps;
+    let inertial = pr.inertial;
     let last = test.state().curve_point(bx.length_m, h);
     write_state(out, "end", &test.world, &last)?;
-    write_curve_csv(&out.join("curve.csv"), &curve).map_err(|e| e.to_string())?;
+    write_curve_csv(&out.join("curve.csv"), curve).map_err(|e| e.to_string())?;
     let label = match scene.specimen.shape {
         Shape::Clumps => "clumps",
         Shape::Spheres => "spheres",
@@ -249,10 +384,10 @@ fn shear(
         "σn = {:.0} kPa, {label}",
         scene.test.normal_stress_pa * 1e-3
     );
-    if let Err(e) = plot::write_curve_picture(out, &curve, &caption) {
+    if let Err(e) = plot::write_curve_picture(out, curve, &caption) {
         eprintln!("warning: curve picture not written: {e}");
     }
-    let (tp, ep, ratio, dil) = peak(&curve);
+    let (tp, ep, ratio, dil) = peak(curve);
     let (clumps, spheres) = specimen.counts();
     let summary = Summary {
         peak_shear_stress_kpa: tp,
@@ -264,7 +399,7 @@ fn shear(
         spheres,
         steps,
         time_step_s: test.world.dt_s,
-        wall_seconds: started.elapsed().as_secs_f64(),
+        wall_seconds: pr.wall_seconds_before + started.elapsed().as_secs_f64(),
         inertial_number: inertial,
         normal_stress_kpa: scene.test.normal_stress_pa * 1e-3,
         shape: label.into(),

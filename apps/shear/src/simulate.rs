@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use ballast_core::units::Num;
-use ballast_io::{read_checkpoint, write_checkpoint, Frame, McapRecorder, VtkWriter};
+use ballast_io::{Frame, McapRecorder, VtkWriter};
 use ballast_solver::scene::Scene;
 use ballast_solver::{World, WorldState};
 use clap::Args;
@@ -36,15 +36,6 @@ pub struct OutputOptions {
 pub struct SimulateArgs {
     /// Scene file (TOML).
     pub scene: PathBuf,
-    #[command(flatten)]
-    pub output: OutputOptions,
-}
-
-/// Arguments of `shear resume`.
-#[derive(Debug, Args)]
-pub struct ResumeArgs {
-    /// A checkpoint written by `--checkpoint-every`.
-    pub checkpoint: PathBuf,
     #[command(flatten)]
     pub output: OutputOptions,
 }
@@ -197,22 +188,15 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     )
 }
 
-/// Run `shear resume`.
-pub fn resume(args: ResumeArgs) -> Result<(), String> {
-    let ckpt: SimulateCheckpoint = read_checkpoint(&args.checkpoint).map_err(|e| e.to_string())?;
+/// Continue a `simulate` run from its checkpoint.
+pub fn resume_from(ckpt: SimulateCheckpoint, opt: &OutputOptions) -> Result<(), String> {
     let world = World::from_state(ckpt.world);
     eprintln!(
         "resuming at step {} of {} (t = {:e} s)",
         world.step, ckpt.steps_total, world.time_s
     );
-    let out = SimulationOutputs::open(&args.output, Some(world.step))?;
-    drive(
-        world,
-        ckpt.steps_total,
-        ckpt.output_every,
-        &args.output,
-        out,
-    )
+    let out = SimulationOutputs::open(opt, Some(world.step))?;
+    drive(world, ckpt.steps_total, ckpt.output_every, opt, out)
 }
 
 fn drive(
@@ -285,12 +269,14 @@ fn save_checkpoint(
     steps_total: u64,
     output_every: u64,
 ) -> Result<(), String> {
-    let d = dir.join("checkpoints");
-    std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
     let ckpt = SimulateCheckpoint {
         steps_total,
         output_every,
         world: world.save_state(),
     };
-    write_checkpoint(d.join(format!("step_{}.ckpt", world.step)), &ckpt).map_err(|e| e.to_string())
+    crate::checkpoint::save(
+        dir,
+        world.step,
+        crate::checkpoint::Checkpoint::Simulate(Box::new(ckpt)),
+    )
 }

@@ -18,7 +18,7 @@ pub fn servo_gain_bound(
 }
 
 /// The servo of one plate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ServoPlate {
     /// Target stress, Pa.
     pub target_stress_pa: f64,

@@ -16,7 +16,7 @@ use ballast_core::Vec3;
 use ballast_solver::{WallDef, World};
 
 /// Geometry of the two-half box.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearBox {
     /// Length L along the shear direction, m.
     pub length_m: f64,
@@ -31,7 +31,7 @@ pub struct ShearBox {
 }
 
 /// Indices of the box's walls in the world.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearBoxWalls {
     /// Floor, end x = 0, end x = L, side y = 0, side y = B, flange; all move together.
     pub lower: [usize; 6],

@@ -4,7 +4,8 @@
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
 use ballast_boundary::{ServoPlate, ShearBox, ShearBoxWalls};
 use ballast_core::CurvePoint;
-use ballast_solver::World;
+use ballast_solver::{World, WorldState};
+use serde::{Deserialize, Serialize};
 
 use crate::prepare::{pair_kn, plate_contacts};
 use crate::scene::DirectShearScene;
@@ -41,7 +42,7 @@ pub struct DirectShearTest {
 }
 
 /// One step's measurement.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ShearState {
     /// δ, m.
     pub shear_displacement_m: f64,
@@ -226,12 +227,68 @@ impl DirectShearTest {
         )
     }
 
+    /// The whole test as plain data, for bit-identical restarts.
+    pub fn save_state(&self) -> DirectShearSaved {
+        DirectShearSaved {
+            world: self.world.save_state(),
+            walls: self.walls,
+            shear_box: self.shear_box,
+            servo: self.servo.clone(),
+            shear_velocity_m_s: self.shear_velocity_m_s,
+            plate_weight_n: self.plate_weight_n,
+            plate_start_z_m: self.plate_start_z_m,
+            specimen_height_m: self.specimen_height_m,
+            d50_m: self.d50_m,
+            density_kg_m3: self.density_kg_m3,
+            contacts: self.contacts,
+            upper_weight_n: self.upper_weight_n,
+            steps: self.steps,
+        }
+    }
+
+    /// Continue a saved test.
+    pub fn from_state(s: DirectShearSaved) -> Self {
+        Self {
+            world: World::from_state(s.world),
+            walls: s.walls,
+            shear_box: s.shear_box,
+            servo: s.servo,
+            shear_velocity_m_s: s.shear_velocity_m_s,
+            plate_weight_n: s.plate_weight_n,
+            plate_start_z_m: s.plate_start_z_m,
+            specimen_height_m: s.specimen_height_m,
+            d50_m: s.d50_m,
+            density_kg_m3: s.density_kg_m3,
+            contacts: s.contacts,
+            upper_weight_n: s.upper_weight_n,
+            steps: s.steps,
+        }
+    }
+
     /// Porosity now, 1 − V_solid/(L·B·plate height).
     pub fn porosity(&self) -> f64 {
         let v: f64 = self.world.bodies.volume.iter().sum();
         let bx = &self.shear_box;
         1.0 - v / (bx.length_m * bx.width_m * self.walls.plate_z_m(&self.world))
     }
+}
+
+/// A [`DirectShearTest`] as plain data (world, walls, servo and the test's counters).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DirectShearSaved {
+    world: WorldState,
+    walls: ShearBoxWalls,
+    shear_box: ShearBox,
+    servo: ServoPlate,
+    shear_velocity_m_s: f64,
+    plate_weight_n: f64,
+    plate_start_z_m: f64,
+    specimen_height_m: f64,
+    d50_m: f64,
+    density_kg_m3: f64,
+    contacts: usize,
+    upper_weight_n: f64,
+    steps: u64,
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ pub mod scene;
 mod specimen;
 pub mod vci;
 
-pub use direct_shear::{d50_m, inertial_number, DirectShearTest, ShearState};
+pub use direct_shear::{d50_m, inertial_number, DirectShearSaved, DirectShearTest, ShearState};
 pub use gradation::Gradation;
 pub use prepare::{prepare, Preparation};
 pub use scene::{DirectShearScene, Shape};

@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 
 use ballast_boundary::ShearBox;
 use ballast_core::Material;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// `[box]`: the two-half shear box.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoxSection {
     /// L, m.
@@ -21,7 +21,7 @@ pub struct BoxSection {
 }
 
 /// Particle shape of the specimen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Shape {
     /// Equal-volume clumps of the template library.
@@ -31,7 +31,7 @@ pub enum Shape {
 }
 
 /// `[specimen]`: how the specimen is prepared.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SpecimenSection {
     /// Sieve file, relative to the scene file.
@@ -57,7 +57,7 @@ pub struct SpecimenSection {
 }
 
 /// `[ballast]` and `[walls]` contact constants (linear law, PFC-style per-body stiffness).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSection {
     /// kg/m³ (walls: ignored, default 1).
@@ -75,7 +75,7 @@ pub struct MaterialSection {
 }
 
 /// `[test]`: the shear stage.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TestSection {
     /// σn target, Pa.
@@ -101,7 +101,7 @@ pub struct TestSection {
 }
 
 /// A direct shear scene.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DirectShearScene {
     /// Box.

@@ -232,7 +232,8 @@ impl World {
                 *damp = (fd, td);
                 *slip = fr;
             });
-        self.ledger.friction_dissipated_j += ordered_sum(&self.scratch.friction, &mut self.scratch.partial);
+        self.ledger.friction_dissipated_j +=
+            ordered_sum(&self.scratch.friction, &mut self.scratch.partial);
         for w in &mut self.walls {
             w.force_n = Vec3::zeros();
         }

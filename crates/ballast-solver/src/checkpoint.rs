@@ -2,9 +2,10 @@
 //!
 //! Saved: bodies (with the last applied forces, which the energy ledger reads), spheres,
 //! walls, materials and laws, time, the contact history of every candidate pair and the
-//! ledger. Not saved: the neighbour lists, which are rebuilt on restore. That cannot change a
-//! result: every touching pair is in any valid list, and per-body sums run over touching pairs
-//! in sorted pair order, whatever else the list holds.
+//! ledger, and the forces of the contacts that touched at the last step (what snapshots and
+//! wall-contact counts read between steps). Not saved: the neighbour lists, which are rebuilt
+//! on restore. That cannot change a result: every touching pair is in any valid list, and
+//! per-body sums run over touching pairs in sorted pair order, whatever else the list holds.
 
 use ballast_contact::broad_phase::BroadPhase;
 use ballast_contact::{Law, PairParameters};
@@ -37,6 +38,32 @@ pub struct WorldState {
     domain_m: Option<(Vec3, Vec3)>,
     max_overlap_fraction: f64,
     bonds: BondSet,
+    touching: Vec<((u32, u32), PairOut)>,
+    touching_walls: Vec<((u32, u32), PairOut)>,
+}
+
+fn touching(keys: &[(u32, u32)], out: &[PairOut]) -> Vec<((u32, u32), PairOut)> {
+    keys.iter()
+        .zip(out)
+        .filter(|(_, o)| o.active)
+        .map(|(k, o)| (*k, *o))
+        .collect()
+}
+
+/// Put saved forces back into the slots of the rebuilt lists (both sorted by key).
+fn scatter(
+    saved: &[((u32, u32), PairOut)],
+    keys: &[(u32, u32)],
+    out: &mut [PairOut],
+) -> Vec<usize> {
+    let mut slots = Vec::with_capacity(saved.len());
+    for (key, o) in saved {
+        if let Ok(k) = keys.binary_search(key) {
+            out[k] = *o;
+            slots.push(k);
+        }
+    }
+    slots
 }
 
 impl World {
@@ -61,11 +88,14 @@ impl World {
             domain_m: self.domain_m,
             max_overlap_fraction: self.max_overlap_fraction,
             bonds: self.bonds.clone(),
+            touching: touching(&self.contacts.pairs, &self.contacts.out),
+            touching_walls: touching(&self.contacts.wall_pairs, &self.contacts.wall_out),
         }
     }
 
     /// Continue from a saved state.
     pub fn from_state(s: WorldState) -> Self {
+        let (saved, saved_walls) = (s.touching, s.touching_walls);
         let mut w = World {
             bodies: s.bodies,
             spheres: s.spheres,
@@ -91,6 +121,12 @@ impl World {
         w.contacts.restore_outputs();
         w.update_sphere_positions();
         w.update_contact_lists(true);
+        let c = &mut w.contacts;
+        c.ensure_live();
+        for k in scatter(&saved, &c.pairs, &mut c.out) {
+            c.live[k] = true;
+        }
+        scatter(&saved_walls, &c.wall_pairs, &mut c.wall_out);
         w
     }
 }

@@ -13,7 +13,7 @@ use crate::walls::Wall;
 pub(crate) const SIDE_J: u32 = 1 << 31;
 
 /// This step's result for one candidate pair (zero when not touching).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub(crate) struct PairOut {
     /// Force on `j` (on the wall for wall pairs), N.
     pub force: Vec3,

@@ -184,7 +184,11 @@ fn run_with_restart(b: &WorldBuilder, restart_at: Option<usize>) -> State {
     );
     State {
         bits,
-        rebuilds: if restart_at.is_some() { 0 } else { w.rebuilds() },
+        rebuilds: if restart_at.is_some() {
+            0
+        } else {
+            w.rebuilds()
+        },
         contacts: w.snapshot_contacts().len(),
     }
 }

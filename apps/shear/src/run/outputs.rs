@@ -102,3 +102,65 @@ pub fn write_summary(dir: &Path, s: &Summary) -> Result<(), String> {
     )
     .map_err(|e| format!("{}: {e}", p.display()))
 }
+
+/// The optional MCAP recording and ParaView series of a shear stage: one frame per curve row.
+pub struct Recorders {
+    mcap: Option<ballast_io::McapRecorder>,
+    vtk: Option<ballast_io::VtkWriter>,
+    frame: ballast_io::Frame,
+}
+
+impl Recorders {
+    /// Open what `opts` asks for.
+    pub fn open(opts: &super::StageOutputs) -> Result<Self, String> {
+        let mcap = match &opts.record {
+            Some(p) => Some(ballast_io::McapRecorder::create(p).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        let vtk = match &opts.vtk {
+            Some(p) => Some(ballast_io::VtkWriter::new(p).map_err(|e| e.to_string())?),
+            None => None,
+        };
+        Ok(Self {
+            mcap,
+            vtk,
+            frame: ballast_io::Frame::default(),
+        })
+    }
+
+    /// One frame: the world and the curve row; `servo_error_percent` is (σn − target)/target.
+    pub fn write(&mut self, world: &World, p: &CurvePoint, target_kpa: f64) -> Result<(), String> {
+        if self.mcap.is_none() && self.vtk.is_none() {
+            return Ok(());
+        }
+        crate::outputs::frame_of(world, &mut self.frame);
+        let f = &mut self.frame;
+        f.set_scalar("shear_displacement_mm", p.shear_displacement_mm);
+        f.set_scalar("shear_strain_percent", p.shear_strain_percent);
+        f.set_scalar("shear_stress_kpa", p.shear_stress_kpa);
+        f.set_scalar("normal_stress_kpa", p.normal_stress_kpa);
+        f.set_scalar("vertical_strain_percent", p.vertical_strain_percent);
+        f.set_scalar(
+            "servo_error_percent",
+            100.0 * (p.normal_stress_kpa - target_kpa) / target_kpa,
+        );
+        if let Some(r) = &mut self.mcap {
+            r.write_frame(f).map_err(|e| e.to_string())?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.write_frame(f).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    /// Close the files properly (also on Ctrl-C).
+    pub fn finish(&mut self) -> Result<(), String> {
+        if let Some(r) = &mut self.mcap {
+            r.finish().map_err(|e| e.to_string())?;
+        }
+        if let Some(v) = &mut self.vtk {
+            v.finish().map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+}
