@@ -78,7 +78,8 @@ pub fn read_curve_csv(path: &Path) -> Result<Vec<CurvePoint>, DataError> {
     Ok(out)
 }
 
-/// Write a `curve.csv`.
+/// Write a `curve.csv` (to a temporary file renamed into place, so a run killed while
+/// writing leaves the previous complete file, never a cut one).
 pub fn write_curve_csv(path: &Path, points: &[CurvePoint]) -> Result<(), DataError> {
     let mut s = CURVE_HEADER.join(",");
     s.push('\n');
@@ -86,5 +87,8 @@ pub fn write_curve_csv(path: &Path, points: &[CurvePoint]) -> Result<(), DataErr
         s.push_str(&p.csv_row());
         s.push('\n');
     }
-    std::fs::write(path, s).map_err(|e| DataError::in_file(path, e.to_string()))
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, s)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| DataError::in_file(path, e.to_string()))
 }

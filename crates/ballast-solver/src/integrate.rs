@@ -51,6 +51,39 @@ fn principal_turn(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, axis: usize, h: f
     *q *= Quat::from_axis_angle(&Unit::new_unchecked(ax), theta);
 }
 
+/// Turn `q` by the rotation vector `phi` (world frame): q ← exp(φ/2)·q, exactly. For the tiny
+/// angles of a DEM step the half-angle sine and cosine come from their Taylor series, which
+/// below |φ| = 1e-2 agree with the functions to machine precision (first omitted term
+/// θ⁶/46080 < 2e-17) and cost a few multiplications instead of `sin_cos`.
+#[inline]
+pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
+    let t2 = phi.norm_squared();
+    if t2 == 0.0 {
+        return;
+    }
+    let (c, s_over_t) = if t2 < 1e-4 {
+        // cos(θ/2) and sin(θ/2)/θ to θ⁴
+        (
+            1.0 - t2 / 8.0 + t2 * t2 / 384.0,
+            0.5 - t2 / 48.0 + t2 * t2 / 3840.0,
+        )
+    } else {
+        let t = t2.sqrt();
+        let (s, c) = (0.5 * t).sin_cos();
+        (c, s / t)
+    };
+    let (dx, dy, dz) = (phi.x * s_over_t, phi.y * s_over_t, phi.z * s_over_t);
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    // Hamilton product [c, d] ⊗ [w, v]
+    let r = nalgebra::Quaternion::new(
+        c * w - dx * x - dy * y - dz * z,
+        c * x + dx * w + dy * z - dz * y,
+        c * y - dx * z + dy * w + dz * x,
+        c * z + dx * y - dy * x + dz * w,
+    );
+    *q = Quat::new_unchecked(r / r.norm());
+}
+
 /// One free-rotation drift of `dt` by the symmetric splitting.
 #[inline]
 pub(crate) fn free_rotation(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, dt: f64) {
@@ -92,8 +125,7 @@ impl World {
                 let (force, torque) = (&b.force[k], &b.torque[k]);
                 if fixed[k] {
                     *x += *v * dt;
-                    let turn = Quat::from_scaled_axis(*w * dt);
-                    *q = turn * *q;
+                    turn_by(q, *w * dt);
                     return;
                 }
                 let mut dissipated = 0.0;
@@ -119,8 +151,7 @@ impl World {
                 let w_old = *w;
                 if iso[k] {
                     *w += t * (dt / inertia[k].x);
-                    let turn = Quat::from_scaled_axis(*w * dt);
-                    *q = turn * *q;
+                    turn_by(q, *w * dt);
                 } else {
                     let i = inertia[k];
                     let lw = q.transform_vector(&q.inverse_transform_vector(w).component_mul(&i))
@@ -190,4 +221,28 @@ pub(crate) fn ordered_sum(values: &[f64], partial: &mut Vec<f64>) -> f64 {
         .zip(partial.par_iter_mut())
         .for_each(|(c, p)| *p = c.iter().sum());
     partial.iter().sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn turn_by_matches_the_exact_rotation() {
+        let q0 = Quat::from_euler_angles(0.3, -1.1, 2.0);
+        for phi in [
+            Vec3::new(1e-9, -2e-8, 3e-9),
+            Vec3::new(3e-3, 4e-3, -5e-3),
+            Vec3::new(0.2, -0.1, 0.05),
+        ] {
+            let mut q = q0;
+            turn_by(&mut q, phi);
+            let exact = Quat::from_scaled_axis(phi) * q0;
+            assert!(
+                q.angle_to(&exact) < 1e-15,
+                "{phi:?}: {}",
+                q.angle_to(&exact)
+            );
+        }
+    }
 }
