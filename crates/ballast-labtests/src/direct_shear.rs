@@ -122,6 +122,8 @@ impl DirectShearTest {
             alpha: t.servo_alpha,
             max_speed_m_s: t.servo_max_speed_m_s,
             contact_stiffness_n_m: pair_kn(&world),
+            integral_fraction: t.servo_integral_fraction,
+            integral_m_s: 0.0,
         };
         let mut s = Self {
             world,
@@ -175,9 +177,9 @@ impl DirectShearTest {
         let st = self.state();
         let bx = &self.shear_box;
         let area = contact_area_m2(bx.length_m, bx.width_m, st.shear_displacement_m);
-        let v = self
-            .servo
-            .velocity_m_s(st.normal_stress_pa, area, self.contacts, self.world.dt_s);
+        let v =
+            self.servo
+                .pi_velocity_m_s(st.normal_stress_pa, area, self.contacts, self.world.dt_s);
         self.walls.set_plate_velocity(&mut self.world, v);
         let vx = if shearing {
             self.shear_velocity_m_s

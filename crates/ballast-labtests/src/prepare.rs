@@ -253,6 +253,8 @@ pub fn prepare(
         alpha: scene.test.servo_alpha,
         max_speed_m_s: 1.0,
         contact_stiffness_n_m: pair_kn(&world),
+        integral_fraction: 0.0,
+        integral_m_s: 0.0,
     };
     let compact_max = ((0.15 / dt) as u64).min(80_000);
     let mut steps = 0u64;

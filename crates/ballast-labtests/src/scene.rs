@@ -93,6 +93,10 @@ pub struct TestSection {
     pub servo_alpha: f64,
     /// Servo: largest plate speed, m/s.
     pub servo_max_speed_m_s: f64,
+    /// Servo: integral fraction β (0 = proportional only; default 0.01, an integral time of
+    /// about 1/β steps), which removes the lag of a proportional servo behind dilation.
+    #[serde(default = "servo_integral")]
+    pub servo_integral_fraction: f64,
     /// Mass of the top plate, kg (its weight adds to σn, seed 001 Eq. 3).
     #[serde(default)]
     pub plate_mass_kg: f64,
@@ -126,6 +130,10 @@ fn one() -> f64 {
 fn one_u64() -> u64 {
     1
 }
+fn servo_integral() -> f64 {
+    0.01
+}
+
 fn half() -> f64 {
     0.5
 }
@@ -208,6 +216,12 @@ impl DirectShearScene {
             return Err(format!(
                 "test.servo_alpha must be in (0, 1] (got {})",
                 t.servo_alpha
+            ));
+        }
+        if !(0.0..=0.1).contains(&t.servo_integral_fraction) {
+            return Err(format!(
+                "test.servo_integral_fraction must be in [0, 0.1] (got {})",
+                t.servo_integral_fraction
             ));
         }
         if !(t.plate_mass_kg.is_finite() && t.plate_mass_kg >= 0.0) {

@@ -26,7 +26,6 @@ fn small_scene() -> DirectShearScene {
 }
 
 #[test]
-#[ignore = "open: at the quick rate (I ≈ 1e-2) the servo holds σn within about 15 %, not 2 %"]
 fn servo_holds_normal_stress_after_the_first_millimetre() {
     let scene = small_scene();
     let mut never = |_: &str, _: f64| true;
