@@ -213,23 +213,12 @@ fn template(rng: &mut Rng, k: usize, count: usize) -> ClumpTemplate {
             radius_m: rng.range(5e-3, 10e-3),
         });
     }
-    let mut t = ClumpTemplate {
+    ClumpTemplate {
         name: format!("bench-{k}"),
         spheres,
-        volume_m3: None,
-        centroid_m: None,
-        inertia_per_density_m5: None,
-        frame: None,
-        fidelity: None,
-        source: None,
-        shape: None,
-    };
-    let mp = t.union_mass_properties(96);
-    t.volume_m3 = Some(mp.volume_m3);
-    t.centroid_m = Some(mp.centroid_m.into());
-    let i = mp.inertia_per_density_m5;
-    t.inertia_per_density_m5 = Some([0, 1, 2].map(|r| [0, 1, 2].map(|c| i[(r, c)])));
-    t
+        ..ClumpTemplate::from_spheres("", &[])
+    }
+    .with_union_mass_properties(96)
 }
 
 /// Clumps of random orientation at jittered lattice points, swept over the box and each

@@ -52,6 +52,18 @@ impl ServoPlate {
         contacts: usize,
         dt_s: f64,
     ) -> f64 {
+        self.proportional_m_s(measured_stress_pa, area_m2, contacts, dt_s)
+            .clamp(-self.max_speed_m_s, self.max_speed_m_s)
+    }
+
+    /// G·(σ_measured − σ_target), uncapped.
+    fn proportional_m_s(
+        &self,
+        measured_stress_pa: f64,
+        area_m2: f64,
+        contacts: usize,
+        dt_s: f64,
+    ) -> f64 {
         let g = servo_gain_bound(
             self.alpha,
             area_m2,
@@ -59,8 +71,7 @@ impl ServoPlate {
             contacts,
             dt_s,
         );
-        (g * (measured_stress_pa - self.target_stress_pa))
-            .clamp(-self.max_speed_m_s, self.max_speed_m_s)
+        g * (measured_stress_pa - self.target_stress_pa)
     }
 }
 

@@ -133,6 +133,17 @@ impl ClumpTemplate {
         }
     }
 
+    /// The template with its mass properties set to those of the union of its spheres
+    /// (computed once on an `n × n` grid, see [`ClumpTemplate::union_mass_properties`]).
+    pub fn with_union_mass_properties(mut self, n: usize) -> Self {
+        let mp = self.union_mass_properties(n);
+        let i = mp.inertia_per_density_m5;
+        self.volume_m3 = Some(mp.volume_m3);
+        self.centroid_m = Some(mp.centroid_m.into());
+        self.inertia_per_density_m5 = Some([0, 1, 2].map(|r| [0, 1, 2].map(|c| i[(r, c)])));
+        self
+    }
+
     /// Read and validate a template file; errors name the file.
     pub fn from_json_file(path: &Path) -> Result<Self, DataError> {
         let text = std::fs::read_to_string(path)

@@ -25,23 +25,14 @@ fn template() -> Arc<ClumpTemplate> {
         radius_m: 2.5e-3,
     })
     .to_vec();
-    let mut t = ClumpTemplate {
-        name: "tri".into(),
-        spheres,
-        volume_m3: None,
-        centroid_m: None,
-        inertia_per_density_m5: None,
-        frame: None,
-        fidelity: None,
-        source: None,
-        shape: None,
-    };
-    let mp = t.union_mass_properties(64);
-    t.volume_m3 = Some(mp.volume_m3);
-    t.centroid_m = Some(mp.centroid_m.into());
-    let i = mp.inertia_per_density_m5;
-    t.inertia_per_density_m5 = Some([0, 1, 2].map(|r| [0, 1, 2].map(|c| i[(r, c)])));
-    Arc::new(t)
+    Arc::new(
+        ClumpTemplate {
+            name: "tri".into(),
+            spheres,
+            ..ClumpTemplate::from_spheres("", &[])
+        }
+        .with_union_mass_properties(64),
+    )
 }
 
 /// About 16,400 single spheres and 300 clumps of 3 on a jittered lattice with spacing a little
