@@ -1,28 +1,12 @@
 //! `shear run` end to end on a small scene: the files and their columns.
 
-use std::path::Path;
 use std::process::Command;
+
+mod common;
 
 #[test]
 fn run_writes_curve_summary_and_states() {
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
-    let quick = std::fs::read_to_string(fixtures.join("scenes/direct_shear_quick.toml")).unwrap();
-    let g = fixtures.join("gradations/wollongong_fresh.csv");
-    let t = fixtures.join("templates/ballast9");
-    let text = quick
-        .replace("length_m = 0.15", "length_m = 0.1")
-        .replace("width_m = 0.15", "width_m = 0.1")
-        .replace("height_m = 0.1 ", "height_m = 0.07 ")
-        .replace(
-            "shear_displacement_m = 0.0185",
-            "shear_displacement_m = 0.002",
-        )
-        .replace("../gradations/wollongong_fresh.csv", g.to_str().unwrap())
-        .replace("../templates/ballast9", t.to_str().unwrap());
-    let dir = std::env::temp_dir().join(format!("ballast_run_test_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scene = dir.join("small.toml");
-    std::fs::write(&scene, text).unwrap();
+    let (dir, scene) = common::small_scene("run_test");
     let out = dir.join("out");
     let st = Command::new(env!("CARGO_BIN_EXE_shear"))
         .args([
@@ -76,7 +60,9 @@ fn run_writes_curve_summary_and_states() {
     // A bad field is named.
     std::fs::write(
         &scene,
-        quick.replace("[walls]\n", "[walls]\nstiffness = 1\n"),
+        std::fs::read_to_string(&scene)
+            .unwrap()
+            .replace("[walls]\n", "[walls]\nstiffness = 1\n"),
     )
     .unwrap();
     let st = Command::new(env!("CARGO_BIN_EXE_shear"))

@@ -1,37 +1,13 @@
 //! `shear run` checkpoints: a shear stage resumed from a checkpoint ends bit-identical to the
 //! uninterrupted run, and `--record` writes the curve channels next to the scene.
 
-use std::path::Path;
 use std::process::Command;
+
+mod common;
 
 #[test]
 fn resumed_direct_shear_is_bit_identical_and_recorded() {
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures");
-    let quick = std::fs::read_to_string(fixtures.join("scenes/direct_shear_quick.toml")).unwrap();
-    let text = quick
-        .replace("length_m = 0.15", "length_m = 0.1")
-        .replace("width_m = 0.15", "width_m = 0.1")
-        .replace("height_m = 0.1 ", "height_m = 0.07 ")
-        .replace(
-            "shear_displacement_m = 0.0185",
-            "shear_displacement_m = 0.002",
-        )
-        .replace(
-            "../gradations/wollongong_fresh.csv",
-            fixtures
-                .join("gradations/wollongong_fresh.csv")
-                .to_str()
-                .unwrap(),
-        )
-        .replace(
-            "../templates/ballast9",
-            fixtures.join("templates/ballast9").to_str().unwrap(),
-        );
-    let dir = std::env::temp_dir().join(format!("ballast_run_restart_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let scene = dir.join("small.toml");
-    std::fs::write(&scene, text).unwrap();
+    let (dir, scene) = common::small_scene("run_restart");
     let (full, cut) = (dir.join("full"), dir.join("cut"));
     let out = Command::new(env!("CARGO_BIN_EXE_shear"))
         .arg("run")
