@@ -7,7 +7,7 @@ use ballast_io::{read_checkpoint, write_checkpoint};
 use clap::Args;
 use serde::{Deserialize, Serialize};
 
-use crate::run::{RunCheckpoint, StageOutputs};
+use crate::run::RunCheckpoint;
 use crate::simulate::{OutputOptions, SimulateCheckpoint};
 
 /// What a checkpoint file holds.
@@ -41,12 +41,7 @@ pub fn resume(args: ResumeArgs) -> Result<(), String> {
     match ckpt {
         Checkpoint::Simulate(c) => crate::simulate::resume_from(*c, &args.output),
         Checkpoint::DirectShear(c) => {
-            let opts = StageOutputs {
-                record: args.output.record.clone(),
-                vtk: args.output.vtk.clone(),
-                checkpoint_every: args.output.checkpoint_every,
-            };
-            crate::run::resume_from(*c, &args.output.out, &opts)
+            crate::run::resume_from(*c, &args.output.out, &args.output.recording)
         }
     }
 }

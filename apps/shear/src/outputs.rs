@@ -5,6 +5,23 @@ use std::path::{Path, PathBuf};
 
 use ballast_io::Frame;
 use ballast_solver::World;
+use clap::Args;
+
+/// Recording and checkpoint options shared by `simulate`, `run` and `resume`.
+#[derive(Debug, Args, Clone, Default)]
+pub struct Recording {
+    /// Record an MCAP file for Foxglove: spheres, force chains, walls and the curve or
+    /// energy channels.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Write ParaView files (.vtp per output and .pvd series) to this directory.
+    #[arg(long)]
+    pub vtk: Option<PathBuf>,
+    /// Write a restartable checkpoint every this many steps (DIR/checkpoints/step_N.ckpt;
+    /// for `run`, steps of the shear stage); `shear resume` continues it bit-identically.
+    #[arg(long)]
+    pub checkpoint_every: Option<u64>,
+}
 
 /// A CSV file flushed after each batch: a killed run leaves complete rows.
 pub struct CsvFile {

@@ -21,6 +21,7 @@ use clap::Args;
 use serde::{Deserialize, Serialize};
 
 use crate::checkpoint::Checkpoint;
+use crate::outputs::Recording;
 use crate::progress::{Progress, StopFlag};
 use outputs::{peak, write_state, write_summary, Recorders, Summary, STATE_STRAINS};
 
@@ -53,17 +54,8 @@ pub struct RunArgs {
     /// Also run at half the shear rate on the same specimen and report the peak difference.
     #[arg(long)]
     pub rate_check: bool,
-    /// Record the shear stage as MCAP (Foxglove): spheres, force chains, walls and the curve
-    /// channels (stresses, strains, servo error).
-    #[arg(long)]
-    pub record: Option<PathBuf>,
-    /// Write ParaView files of the shear stage (one per curve row) to this directory.
-    #[arg(long)]
-    pub vtk: Option<PathBuf>,
-    /// Write a checkpoint every this many shear steps (DIR/checkpoints/step_N.ckpt);
-    /// `shear resume` continues it bit-identically.
-    #[arg(long)]
-    pub checkpoint_every: Option<u64>,
+    #[command(flatten)]
+    pub recording: Recording,
 }
 
 /// The scene with the command-line overrides.
@@ -138,11 +130,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         }
     };
     specimen.save(&out.join("specimen.json"))?;
-    let opts = StageOutputs {
-        record: args.record.clone(),
-        vtk: args.vtk.clone(),
-        checkpoint_every: args.checkpoint_every,
-    };
+    let opts = args.recording.clone();
     let summary = shear(&scene, &specimen, out, &stop, started, &opts)?;
     println!(
         "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
@@ -164,7 +152,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             &dir,
             &stop,
             Instant::now(),
-            &StageOutputs::default(),
+            &Recording::default(),
         )?;
         let diff = (summary.peak_shear_stress_kpa - s2.peak_shear_stress_kpa)
             / s2.peak_shear_stress_kpa
@@ -202,17 +190,6 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// Recording and checkpoint options of a shear stage.
-#[derive(Debug, Clone, Default)]
-pub struct StageOutputs {
-    /// MCAP recording path.
-    pub record: Option<PathBuf>,
-    /// ParaView directory.
-    pub vtk: Option<PathBuf>,
-    /// Checkpoint every this many shear steps.
-    pub checkpoint_every: Option<u64>,
-}
-
 /// Where the shear stage is: everything besides the test itself that a restart needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ShearProgress {
@@ -243,7 +220,7 @@ fn shear(
     out: &Path,
     stop: &StopFlag,
     started: Instant,
-    opts: &StageOutputs,
+    opts: &Recording,
 ) -> Result<Summary, String> {
     let mut test = DirectShearTest::new(scene, specimen)?;
     let consolidation_max = ((0.05 / test.world.dt_s) as u64).min(40_000);
@@ -269,7 +246,7 @@ fn shear(
 }
 
 /// Continue a `shear run` from its checkpoint.
-pub fn resume_from(ckpt: RunCheckpoint, out: &Path, opts: &StageOutputs) -> Result<(), String> {
+pub fn resume_from(ckpt: RunCheckpoint, out: &Path, opts: &Recording) -> Result<(), String> {
     let started = Instant::now();
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let test = DirectShearTest::from_state(ckpt.test);
@@ -302,7 +279,7 @@ fn shear_loop(
     out: &Path,
     stop: &StopFlag,
     started: Instant,
-    opts: &StageOutputs,
+    opts: &Recording,
     mut test: DirectShearTest,
     mut pr: ShearProgress,
 ) -> Result<Summary, String> {

@@ -11,7 +11,7 @@ use ballast_solver::{World, WorldState};
 use clap::Args;
 use serde::{Deserialize, Serialize};
 
-use crate::outputs::{frame_of, CsvFile};
+use crate::outputs::{frame_of, CsvFile, Recording};
 use crate::progress::{Progress, StopFlag};
 
 /// Options shared by `simulate` and `resume`.
@@ -20,15 +20,8 @@ pub struct OutputOptions {
     /// Output directory (created).
     #[arg(long)]
     pub out: PathBuf,
-    /// Record an MCAP file (Foxglove: spheres, force chains, walls, energy channels).
-    #[arg(long)]
-    pub record: Option<PathBuf>,
-    /// Write ParaView files (.vtp per output step and .pvd series) to this directory.
-    #[arg(long)]
-    pub vtk: Option<PathBuf>,
-    /// Write a restartable checkpoint every this many steps (DIR/checkpoints/step_N.ckpt).
-    #[arg(long)]
-    pub checkpoint_every: Option<u64>,
+    #[command(flatten)]
+    pub recording: Recording,
 }
 
 /// Arguments of `shear simulate`.
@@ -73,11 +66,11 @@ impl SimulationOutputs {
             Some(step) => CsvFile::continue_after(&dir.join(name), header, step),
             None => CsvFile::create(&dir.join(name), header),
         };
-        let record = match &opt.record {
+        let record = match &opt.recording.record {
             Some(p) => Some(McapRecorder::create(p).map_err(|e| e.to_string())?),
             None => None,
         };
-        let vtk = match &opt.vtk {
+        let vtk = match &opt.recording.vtk {
             Some(p) => Some(VtkWriter::new(p).map_err(|e| e.to_string())?),
             None => None,
         };
@@ -233,7 +226,7 @@ fn drive(
             out.write(&world)?;
             progress.set(world.step);
         }
-        if let Some(n) = opt.checkpoint_every {
+        if let Some(n) = opt.recording.checkpoint_every {
             if n > 0 && world.step.is_multiple_of(n) {
                 save_checkpoint(&opt.out, &world, steps, every)?;
             }

@@ -4,13 +4,30 @@
 //! atomics and no order that depends on the thread count, so the bits never change with it.
 
 use ballast_contact::narrow::sphere_sphere;
-use ballast_contact::{ContactHistory, ContactKinematics};
+use ballast_contact::{ContactForce, ContactHistory, ContactKinematics, Overlap};
 use ballast_core::Vec3;
 use rayon::prelude::*;
 
 use crate::contacts::{PairOut, SIDE_J};
 use crate::integrate::ordered_sum;
 use crate::{SolverError, World};
+
+impl PairOut {
+    /// The result of a contact that touches this step.
+    #[inline]
+    fn touching(f: &ContactForce, ov: &Overlap) -> Self {
+        PairOut {
+            force: f.force_on_j_n,
+            point: ov.point_m,
+            moment: f.moment_on_j_n_m,
+            damp_force: f.damping_force_on_j_n,
+            friction: f.friction_dissipated_j,
+            normal_force: f.normal_force_n,
+            depth: ov.depth_m,
+            active: true,
+        }
+    }
+}
 
 /// Pairs per parallel work item; fixed, so chunk sums do not depend on the thread count.
 pub(crate) const CHUNK: usize = 1024;
@@ -81,16 +98,7 @@ impl World {
                         st.worst_fraction = frac;
                         st.worst_pair = (base + k) as u32;
                     }
-                    out[k] = PairOut {
-                        force: f.force_on_j_n,
-                        point: ov.point_m,
-                        moment: f.moment_on_j_n_m,
-                        damp_force: f.damping_force_on_j_n,
-                        friction: f.friction_dissipated_j,
-                        normal_force: f.normal_force_n,
-                        depth: ov.depth_m,
-                        active: true,
-                    };
+                    out[k] = PairOut::touching(&f, &ov);
                 }
             });
         let mut worst = (0.0, 0u32, false);
@@ -126,16 +134,7 @@ impl World {
             if ov.depth_m / r > worst.0 {
                 worst = (ov.depth_m / r, k as u32, true);
             }
-            c.wall_out[k] = PairOut {
-                force: f.force_on_j_n,
-                point: ov.point_m,
-                moment: f.moment_on_j_n_m,
-                damp_force: f.damping_force_on_j_n,
-                friction: f.friction_dissipated_j,
-                normal_force: f.normal_force_n,
-                depth: ov.depth_m,
-                active: true,
-            };
+            c.wall_out[k] = PairOut::touching(&f, &ov);
         }
 
         if worst.0 > self.max_overlap_fraction {

@@ -112,7 +112,7 @@ pub struct Recorders {
 
 impl Recorders {
     /// Open what `opts` asks for.
-    pub fn open(opts: &super::StageOutputs) -> Result<Self, String> {
+    pub fn open(opts: &crate::outputs::Recording) -> Result<Self, String> {
         let mcap = match &opts.record {
             Some(p) => Some(ballast_io::McapRecorder::create(p).map_err(|e| e.to_string())?),
             None => None,
