@@ -223,8 +223,14 @@ fn shear(
     opts: &Recording,
 ) -> Result<Summary, String> {
     let mut test = DirectShearTest::new(scene, specimen)?;
-    let consolidation_max = ((0.05 / test.world.dt_s) as u64).min(40_000);
+    let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
     let steps = test.consolidate(consolidation_max)?;
+    eprintln!(
+        "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}",
+        scene.test.normal_stress_pa * 1e-3,
+        test.porosity(),
+        test.world.unbalanced_force_ratio()
+    );
     let total = test.steps_for(scene.test.shear_displacement_m);
     let inertial = test.inertial_number();
     eprintln!(

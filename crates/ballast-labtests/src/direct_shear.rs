@@ -192,20 +192,26 @@ impl DirectShearTest {
         Ok(self.state())
     }
 
-    /// Consolidate under the servo until σn stays within 1 % of the target for 1000 steps (at
-    /// most `max_steps`); the plate height then becomes the reference of the vertical
-    /// displacement. Returns the steps taken.
+    /// Consolidate under the servo until the specimen is in equilibrium under σn: for 1000
+    /// steps σn within 1 % of the target and the plate slower than 1 % of the shear velocity,
+    /// and PFC's mean unbalanced-force ratio below 1 % (at most `max_steps`). The plate height
+    /// then becomes the reference of the vertical displacement. Returns the steps taken.
     pub fn consolidate(&mut self, max_steps: u64) -> Result<u64, String> {
         let target = self.servo.target_stress_pa;
+        let slow = 0.01 * self.shear_velocity_m_s;
         let mut calm = 0;
         let mut n = 0;
-        while n < max_steps && calm < 1000 {
+        while n < max_steps {
             let s = self.step(false)?;
             n += 1;
-            if (s.normal_stress_pa - target).abs() < 0.01 * target {
+            let v = self.world.walls[self.walls.plate].velocity_m_s.z;
+            if (s.normal_stress_pa - target).abs() < 0.01 * target && v.abs() < slow {
                 calm += 1;
             } else {
                 calm = 0;
+            }
+            if calm >= 1000 && self.world.unbalanced_force_ratio() < 0.01 {
+                break;
             }
         }
         self.plate_start_z_m = self.walls.plate_z_m(&self.world);

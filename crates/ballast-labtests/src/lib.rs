@@ -6,7 +6,7 @@
 //! - [`scaling`]: a clump template scaled to an equal-volume sphere (lengths s, volume s³,
 //!   inertia s⁵).
 //! - [`DirectShearScene`]: the TOML scene (`deny_unknown_fields`, errors name the field).
-//! - [`prepare`]: rain placement, clump growth, settling, compaction to a target porosity →
+//! - [`prepare`]: radius expansion of randomly placed particles in the box at the target porosity, cycled to equilibrium →
 //!   a [`Specimen`] that can be saved and sheared again ([`Specimen::save`], [`Specimen::load`]).
 //! - [`DirectShearTest`]: consolidation and shearing with the servo plate; σn and τ on the
 //!   contact area (seed 001, Eq. 2–6); [`inertial_number`].

@@ -1,19 +1,22 @@
-//! Specimen preparation: sizes from the gradation, dense random placement of equal-volume
-//! spheres, clumps grown in place to their full size at random orientation, settling under
-//! gravity, then compaction by the top plate down to the target porosity.
+//! Specimen preparation by radius expansion in the box at the target porosity (the PFC
+//! procedure), so that the specimen is a packing in static equilibrium before it is sheared.
 //!
 //! 1. Equal-volume sphere diameters are drawn from the sieve curve until their volume is
-//!    (1 − n)·L·B·H ([`crate::Gradation::sample_diameters_m`]).
-//! 2. Each sphere is placed by "rain": of a few random (x, y) the lowest resting height on the
-//!    floor or on spheres already placed is taken, so no two overlap.
-//! 3. Each sphere becomes a clump of a random template at a random orientation, scaled to the
-//!    sphere's volume (true template volume). It starts shrunk to fit inside the sphere and is
-//!    grown to full size in steps while the packing relaxes (radius expansion).
-//! 4. Gravity and local damping cycle it to equilibrium; friction while packing is
-//!    `packing_friction`. The top plate then comes down under the servo at the pre-compaction
-//!    stress and stops once the porosity reaches the target. If the packing comes to rest
-//!    looser than the target, the densest packing reached is kept with a warning naming
-//!    `specimen.porosity` (scene validation already refuses porosities outside 0.30–0.60).
+//!    (1 − n)·L·B·H ([`crate::Gradation::sample_diameters_m`]): with the plate at H the
+//!    porosity is the target n by construction (templates' true volumes).
+//! 2. Each becomes a clump of a random template at a random orientation, scaled to the
+//!    sphere's volume (or stays a sphere with `shape = "spheres"`). All particles are shrunk by
+//!    one factor f so that their bounding spheres fill a quarter of the box, and placed at
+//!    random without overlap (random sequential addition, largest first).
+//! 3. The particles grow to full size in stages with the plate fixed at H, under gravity, with
+//!    friction `packing_friction` and local damping 0.7, then cycle until the packing is in
+//!    equilibrium (PFC's mean unbalanced-force ratio below 1 %, every particle slower than
+//!    1 cm/s).
+//! 4. With `precompaction_stress_pa` > 0 the plate is then servo-controlled at that stress
+//!    until equilibrium again (stress within 2 %, plate at rest, ratio below 1 %).
+//!
+//! The specimen is saved with its plate height and the porosity it has then; the direct shear
+//! test consolidates it under σn before shearing and reports the porosity at that point.
 
 use ballast_boundary::{ServoPlate, ShearBoxWalls};
 use ballast_core::{ClumpTemplate, Rng, Vec3};
@@ -41,36 +44,6 @@ pub fn load_templates(dir: &std::path::Path) -> Result<Vec<ClumpTemplate>, Strin
         .collect()
 }
 
-/// Place spheres of radii `radii` (largest first) in [0, L] × [0, B] on the floor z = 0 by rain.
-pub fn rain_placement(radii: &[f64], length_m: f64, width_m: f64, rng: &mut Rng) -> Vec<Vec3> {
-    let mut placed: Vec<(Vec3, f64)> = Vec::with_capacity(radii.len());
-    let cell = 2.0 * radii.iter().copied().fold(0.0, f64::max);
-    for &r in radii {
-        let mut best = Vec3::new(0.0, 0.0, f64::INFINITY);
-        for _ in 0..12 {
-            let x = rng.range(r, (length_m - r).max(r + 1e-9));
-            let y = rng.range(r, (width_m - r).max(r + 1e-9));
-            let mut z = r;
-            for &(p, rp) in &placed {
-                let (dx, dy) = (x - p.x, y - p.y);
-                let reach = r + rp;
-                if dx.abs() > cell || dy.abs() > cell {
-                    continue;
-                }
-                let h2 = reach * reach - dx * dx - dy * dy;
-                if h2 > 0.0 {
-                    z = z.max(p.z + h2.sqrt());
-                }
-            }
-            if z < best.z {
-                best = Vec3::new(x, y, z);
-            }
-        }
-        placed.push((best, r));
-    }
-    placed.into_iter().map(|(p, _)| p).collect()
-}
-
 /// What preparation reports.
 #[derive(Debug, Clone)]
 pub struct Preparation {
@@ -82,26 +55,87 @@ pub struct Preparation {
     pub warning: Option<String>,
 }
 
-/// Growth of clump spheres: full radii and offsets, and each body's start scale.
+/// Growth of the particles' spheres: full radii and offsets, and the common start scale.
 struct Growth {
     radius: Vec<f64>,
     offset: Vec<Vec3>,
-    start: Vec<f64>,
+    start: f64,
 }
 
 impl Growth {
     fn apply(&self, world: &mut World, t: f64) {
-        for b in 0..world.bodies.len() {
-            let g = self.start[b] + (1.0 - self.start[b]) * t;
-            let (first, count) = world.bodies.spheres[b];
-            for s in first as usize..(first + count) as usize {
-                world.spheres.radius[s] = self.radius[s] * g;
-                world.spheres.offset[s] = self.offset[s] * g;
-            }
+        let g = self.start + (1.0 - self.start) * t;
+        for (k, r) in world.spheres.radius.iter_mut().enumerate() {
+            *r = self.radius[k] * g;
+        }
+        for (k, o) in world.spheres.offset.iter_mut().enumerate() {
+            *o = self.offset[k] * g;
         }
         world.invalidate_contact_lists();
     }
 }
+
+/// Place spheres of radii `radii` (in the given order; largest first packs best) at random
+/// without overlap in [0, L] × [0, B] × [0, H] (random sequential addition on a cell grid).
+/// Fails when a sphere finds no room in `attempts` tries.
+pub fn random_placement(
+    radii: &[f64],
+    size_m: [f64; 3],
+    attempts: usize,
+    rng: &mut Rng,
+) -> Result<Vec<Vec3>, String> {
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let cell = 2.0 * r_max;
+    let dims = size_m.map(|s| ((s / cell).ceil() as usize).max(1));
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); dims[0] * dims[1] * dims[2]];
+    let cell_of = |p: Vec3| {
+        let c = |v: f64, d: usize| ((v / cell) as isize).clamp(0, d as isize - 1) as usize;
+        [c(p.x, dims[0]), c(p.y, dims[1]), c(p.z, dims[2])]
+    };
+    let mut placed: Vec<Vec3> = Vec::with_capacity(radii.len());
+    for (k, &r) in radii.iter().enumerate() {
+        let mut found = None;
+        for _ in 0..attempts {
+            let p = Vec3::new(
+                rng.range(r, (size_m[0] - r).max(r + 1e-12)),
+                rng.range(r, (size_m[1] - r).max(r + 1e-12)),
+                rng.range(r, (size_m[2] - r).max(r + 1e-12)),
+            );
+            let c = cell_of(p);
+            let mut free = true;
+            'cells: for i in c[0].saturating_sub(1)..(c[0] + 2).min(dims[0]) {
+                for j in c[1].saturating_sub(1)..(c[1] + 2).min(dims[1]) {
+                    for l in c[2].saturating_sub(1)..(c[2] + 2).min(dims[2]) {
+                        for &o in &grid[(i * dims[1] + j) * dims[2] + l] {
+                            let o = o as usize;
+                            if (placed[o] - p).norm() < r + radii[o] {
+                                free = false;
+                                break 'cells;
+                            }
+                        }
+                    }
+                }
+            }
+            if free {
+                found = Some(p);
+                break;
+            }
+        }
+        let p = found.ok_or_else(|| {
+            format!(
+                "no room for particle {k} of {} (radius {r:.4} m) after {attempts} random tries",
+                radii.len()
+            )
+        })?;
+        let c = cell_of(p);
+        grid[(c[0] * dims[1] + c[1]) * dims[2] + c[2]].push(k as u32);
+        placed.push(p);
+    }
+    Ok(placed)
+}
+
+/// Fraction of the box the shrunk bounding spheres fill at placement.
+const PLACEMENT_FILL: f64 = 0.25;
 
 /// Prepare the specimen of `scene`. `progress(stage, fraction)` is called now and then and
 /// stops the preparation when it returns false.
@@ -119,72 +153,78 @@ pub fn prepare(
         Shape::Spheres => Vec::new(),
     };
     let mut rng = Rng::new(sp.seed);
-    let solid = (1.0 - sp.porosity) * bx.length_m * bx.width_m * bx.height_m;
+    let box_volume = bx.length_m * bx.width_m * bx.height_m;
+    let solid = (1.0 - sp.porosity) * box_volume;
     let diameters = grad.sample_diameters_m(solid, &mut rng);
-    let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d).collect();
-    let centres = rain_placement(&radii, bx.length_m, bx.width_m, &mut rng);
-    let mut particles = Vec::with_capacity(radii.len());
-    let mut start = Vec::with_capacity(radii.len());
-    for (k, &r) in radii.iter().enumerate() {
+    let mut particles = Vec::with_capacity(diameters.len());
+    let mut bounding = Vec::with_capacity(diameters.len());
+    for d in &diameters {
+        let r = 0.5 * d;
         let vol = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
-        let c = centres[k];
         match sp.shape {
             Shape::Clumps => {
                 let t = rng.below(templates.len());
                 let s = equal_volume_scale(&templates[t], vol);
-                let rb = s * bounding_radius_m(&templates[t]);
-                start.push((r / rb).min(1.0));
+                bounding.push(s * bounding_radius_m(&templates[t]));
                 particles.push(SpecimenParticle {
                     template: Some(t),
                     scale: s,
-                    position_m: c.into(),
+                    position_m: [0.0; 3],
                     orientation: rng.unit_quaternion(),
                 });
             }
             Shape::Spheres => {
-                start.push(1.0);
+                bounding.push(r);
                 particles.push(SpecimenParticle {
                     template: None,
                     scale: r,
-                    position_m: c.into(),
+                    position_m: [0.0; 3],
                     orientation: [1.0, 0.0, 0.0, 0.0],
                 });
             }
         }
     }
-    let top = centres
+    // Largest first: random sequential addition then finds room for all.
+    let mut order: Vec<usize> = (0..particles.len()).collect();
+    order.sort_by(|&a, &b| bounding[b].total_cmp(&bounding[a]));
+    let particles: Vec<SpecimenParticle> = order.iter().map(|&k| particles[k].clone()).collect();
+    let bounding: Vec<f64> = order.iter().map(|&k| bounding[k]).collect();
+    let bounding_fill: f64 = bounding
         .iter()
-        .zip(&radii)
-        .map(|(c, r)| c.z + r)
-        .fold(0.0, f64::max);
-    if top > bx.height_m + bx.headroom_m {
-        return Err(format!(
-            "specimen: the particles ({} of them) do not fit in the box: packed loosely they reach {:.3} m, the walls {:.3} m",
-            radii.len(),
-            top,
-            bx.height_m + bx.headroom_m
-        ));
-    }
+        .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum::<f64>()
+        / box_volume;
+    let shrink = (PLACEMENT_FILL / bounding_fill).cbrt().min(1.0);
+    let shrunk: Vec<f64> = bounding.iter().map(|r| r * shrink).collect();
+    let centres = random_placement(
+        &shrunk,
+        [bx.length_m, bx.width_m, bx.height_m],
+        20_000,
+        &mut rng,
+    )
+    .map_err(|e| format!("specimen: {e}"))?;
     let mut specimen = Specimen {
         length_m: bx.length_m,
         width_m: bx.width_m,
         height_m: bx.height_m,
-        plate_z_m: top,
-        porosity: 0.0,
+        plate_z_m: bx.height_m,
+        porosity: sp.porosity,
         templates,
         particles,
     };
+    for (p, c) in specimen.particles.iter_mut().zip(&centres) {
+        p.position_m = (*c).into();
+    }
     let mut packing = scene.ballast_material();
     packing.friction = sp.packing_friction;
     let bw = BoxWorld {
         ballast: packing,
         walls: scene.wall_material(),
         shear_box: bx,
-        local_damping: 0.3,
+        local_damping: 0.7,
         safety_factor: scene.test.safety_factor,
     };
-    let plate0 = (top + 0.02 * bx.height_m).min(bx.height_m + bx.headroom_m);
-    let (mut world, idx) = bw.build(specimen.body_defs(), plate0)?;
+    let (mut world, idx) = bw.build(specimen.body_defs(), bx.height_m)?;
     progress(
         &format!(
             "{} particles, {} spheres, dt {:.2e} s",
@@ -197,13 +237,13 @@ pub fn prepare(
     let growth = Growth {
         radius: world.spheres.radius.clone(),
         offset: world.spheres.offset.clone(),
-        start,
+        start: shrink,
     };
     let dt = world.dt_s;
-    // Particles relax over about the time a pressure wave needs to cross the box a few times;
-    // growth in 20 stages of that many steps.
-    let stage_steps = 300u64;
-    let stages = if sp.shape == Shape::Clumps { 15 } else { 0 };
+    // Each stage grows radii by ~2 %; a stage lasts a few times the time a pressure wave needs
+    // to cross the box, so the packing relaxes between stages.
+    let stages = 25u64;
+    let stage_steps = 400u64;
     for k in 1..=stages {
         growth.apply(&mut world, k as f64 / stages as f64);
         for _ in 0..stage_steps {
@@ -211,103 +251,111 @@ pub fn prepare(
                 .step()
                 .map_err(|e| format!("preparation (growth): {e}"))?;
         }
-        if !progress("growing clumps", k as f64 / stages as f64) {
+        if !progress("growing particles", k as f64 / stages as f64) {
             return Err("stopped".into());
         }
     }
-    // Settle under gravity.
-    let settle_max = ((0.25 / dt) as u64).min(5_000);
-    let mut settled = 0u64;
-    while settled < settle_max {
-        for _ in 0..500 {
+    let mut warning = None;
+    if sp.precompaction_stress_pa == 0.0 {
+        let relax_max = ((0.05 / dt) as u64).min(50_000);
+        if !relax(&mut world, relax_max, 0.01, &mut |f| {
+            progress("settling", f)
+        })? {
+            warning = Some(format!(
+                "the packing was not in equilibrium after {relax_max} steps of settling (unbalanced force ratio {:.3}); a specimen.precompaction_stress_pa > 0 compacts it faster",
+                world.unbalanced_force_ratio()
+            ));
+        }
+    }
+    if sp.precompaction_stress_pa > 0.0 {
+        let servo = ServoPlate {
+            target_stress_pa: sp.precompaction_stress_pa,
+            alpha: scene.test.servo_alpha,
+            max_speed_m_s: scene.test.servo_max_speed_m_s,
+            contact_stiffness_n_m: pair_kn(&world),
+            integral_fraction: 0.0,
+            integral_m_s: 0.0,
+        };
+        let area = bx.length_m * bx.width_m;
+        // The grown packing is loose and most particles touch nothing: it collapses under the
+        // plate, and faster under lighter local damping.
+        let damping = world.local_damping;
+        world.local_damping = 0.3;
+        let compact_max = ((0.1 / dt) as u64).min(60_000);
+        let mut contacts = 0usize;
+        let mut at_rest = false;
+        for steps in 0..compact_max {
+            if steps.is_multiple_of(50) {
+                contacts = plate_contacts(&world, &idx);
+            }
+            let sigma = world.walls[idx.plate].force_n.z / area;
+            let v = servo.velocity_m_s(sigma, area, contacts, dt);
+            idx.set_plate_velocity(&mut world, v);
             world
                 .step()
-                .map_err(|e| format!("preparation (settling): {e}"))?;
+                .map_err(|e| format!("preparation (pre-compaction): {e}"))?;
+            if steps.is_multiple_of(500) {
+                let calm = (sigma - servo.target_stress_pa).abs() < 0.02 * servo.target_stress_pa
+                    && v.abs() < 1e-3
+                    && world.unbalanced_force_ratio() < 0.01;
+                if calm {
+                    at_rest = true;
+                    break;
+                }
+                if !progress("pre-compacting", steps as f64 / compact_max as f64) {
+                    return Err("stopped".into());
+                }
+            }
         }
-        settled += 500;
-        let top = surface_z(&world);
         idx.set_plate_velocity(&mut world, 0.0);
-        let plate = idx.plate_z_m(&world);
-        if plate > top + 0.01 * bx.height_m {
-            // Follow the surface down so compaction starts close.
-            let d = plate - (top + 0.005 * bx.height_m);
-            world.walls[idx.plate]
-                .geometry
-                .translate(Vec3::new(0.0, 0.0, -d));
-            world.invalidate_contact_lists();
-        }
-        let ratio = world.unbalanced_force_ratio();
-        if !progress("settling", settled as f64 / settle_max as f64) {
-            return Err("stopped".into());
-        }
-        if ratio < 0.02 && max_speed(&world) < 0.01 {
-            break;
-        }
-    }
-    // Compaction by the plate.
-    let area = bx.length_m * bx.width_m;
-    let solid_v = specimen.solid_volume_m3();
-    let porosity = |z: f64| 1.0 - solid_v / (area * z);
-    let servo = ServoPlate {
-        target_stress_pa: sp.precompaction_stress_pa,
-        alpha: scene.test.servo_alpha,
-        max_speed_m_s: 1.0,
-        contact_stiffness_n_m: pair_kn(&world),
-        integral_fraction: 0.0,
-        integral_m_s: 0.0,
-    };
-    let compact_max = ((0.15 / dt) as u64).min(80_000);
-    let mut steps = 0u64;
-    let mut contacts = 0usize;
-    let mut calm = 0u64;
-    let mut warning = None;
-    loop {
-        if steps.is_multiple_of(50) {
-            contacts = plate_contacts(&world, &idx);
-        }
-        let z = idx.plate_z_m(&world);
-        if porosity(z) <= sp.porosity {
-            break;
-        }
-        let sigma = world.walls[idx.plate].force_n.z / area;
-        let v = servo.velocity_m_s(sigma, area, contacts, dt);
-        idx.set_plate_velocity(&mut world, v);
-        world
-            .step()
-            .map_err(|e| format!("preparation (compaction): {e}"))?;
-        steps += 1;
-        if (sigma - servo.target_stress_pa).abs() < 0.05 * servo.target_stress_pa && v.abs() < 1e-3
-        {
-            calm += 1;
-        } else {
-            calm = 0;
-        }
-        if steps.is_multiple_of(2000) && !progress("compacting", porosity(z)) {
-            return Err("stopped".into());
-        }
-        if calm > 3000 || steps > compact_max {
+        world.local_damping = damping;
+        if !at_rest {
             warning = Some(format!(
-                "specimen.porosity {} cannot be reached: compaction at specimen.precompaction_stress_pa = {} came to rest at porosity {:.3} (raise the pre-compaction stress, lower specimen.packing_friction or raise specimen.porosity)",
-                sp.porosity,
-                sp.precompaction_stress_pa,
-                porosity(z)
+                "pre-compaction at specimen.precompaction_stress_pa = {} did not come to rest in {compact_max} steps",
+                sp.precompaction_stress_pa
             ));
-            break;
         }
-    }
-    idx.set_plate_velocity(&mut world, 0.0);
-    for _ in 0..2000 {
-        world
-            .step()
-            .map_err(|e| format!("preparation (rest): {e}"))?;
     }
     let plate = idx.plate_z_m(&world);
     specimen = specimen_from_world(&world, &specimen, plate);
+    if (specimen.porosity - sp.porosity).abs() > 0.01 && warning.is_none() {
+        warning = Some(format!(
+            "specimen.porosity {} is not a packing in equilibrium with these particles: the grown specimen came to rest at porosity {:.3} (specimen.packing_friction {} and specimen.precompaction_stress_pa {} set how dense it gets)",
+            sp.porosity, specimen.porosity, sp.packing_friction, sp.precompaction_stress_pa
+        ));
+    }
     Ok(Preparation {
         specimen,
         steps: world.step,
         warning,
     })
+}
+
+/// Cycle until the packing is in equilibrium: PFC's mean unbalanced-force ratio below
+/// `ratio` and every particle slower than 1 cm/s (checked every 500 steps, at most
+/// `max_steps`). Returns whether it got there.
+fn relax(
+    world: &mut World,
+    max_steps: u64,
+    ratio: f64,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<bool, String> {
+    let mut n = 0;
+    while n < max_steps {
+        for _ in 0..500 {
+            world
+                .step()
+                .map_err(|e| format!("preparation (relaxation): {e}"))?;
+        }
+        n += 500;
+        if world.unbalanced_force_ratio() < ratio && max_speed(world) < 0.01 {
+            return Ok(true);
+        }
+        if !progress(n as f64 / max_steps as f64) {
+            return Err("stopped".into());
+        }
+    }
+    Ok(false)
 }
 
 /// Highest point of any particle (centre + bounding radius of its spheres), m.

@@ -184,10 +184,12 @@ impl DirectShearScene {
             }
         };
         pos("specimen.size_scale", sp.size_scale)?;
-        pos(
-            "specimen.precompaction_stress_pa",
-            sp.precompaction_stress_pa,
-        )?;
+        if !(sp.precompaction_stress_pa.is_finite() && sp.precompaction_stress_pa >= 0.0) {
+            return Err(format!(
+                "specimen.precompaction_stress_pa must be ≥ 0 (0: none; got {})",
+                sp.precompaction_stress_pa
+            ));
+        }
         if !(sp.packing_friction.is_finite() && sp.packing_friction >= 0.0) {
             return Err(format!(
                 "specimen.packing_friction must be ≥ 0 (got {})",

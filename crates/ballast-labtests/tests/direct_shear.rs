@@ -33,6 +33,19 @@ fn servo_holds_normal_stress_after_the_first_millimetre() {
     assert!(prep.specimen.porosity > 0.3 && prep.specimen.porosity < 0.6);
     let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
     test.consolidate(40_000).unwrap();
+    // A consolidated specimen is a packing at rest: the floor carries the plate load and the
+    // particles' weight. (A specimen still collapsing is partly held by local damping, which
+    // acts on moving bodies only, and the floor then carries less; that state sheared with a
+    // slow build-up of τ and a low strength.) 3 %: the residual unbalanced force allowed by the
+    // consolidation criterion (1 % of the mean contact force) plus the plate's servo ripple.
+    let w = &test.world;
+    let floor_n = -w.walls[test.walls.lower[0]].force_n.z;
+    let plate_n = w.walls[test.walls.plate].force_n.z;
+    let weight_n: f64 = w.bodies.mass.iter().map(|m| m * 9.81).sum();
+    assert!(
+        (floor_n - plate_n - weight_n).abs() < 0.03 * (plate_n + weight_n),
+        "floor {floor_n:.1} N, plate {plate_n:.1} N + weight {weight_n:.1} N"
+    );
     let target = scene.test.normal_stress_pa;
     let total = test.steps_for(scene.test.shear_displacement_m);
     // Averages over each 0.25 mm of shear, as the curve rows are.
