@@ -26,7 +26,9 @@ pub use curve::CurvePoint;
 pub use error::DataError;
 pub use material::Material;
 pub use rng::Rng;
-pub use snapshot::{BodyKind, BodyRecord, ContactRecord, SphereRecord, WallRecord, WallShape};
+pub use snapshot::{
+    BodyKind, BodyRecord, ContactRecord, GridSegmentRecord, SphereRecord, WallRecord, WallShape,
+};
 pub use template::{ClumpTemplate, MassProperties, TemplateSphere};
 
 /// 3-vector of `f64` (metres, newtons, … as the name of the field says).

@@ -226,6 +226,67 @@ pub fn write_contacts_csv(path: &Path, contacts: &[ContactRecord]) -> Result<(),
         .map_err(|e| io_err(path, e))
 }
 
+/// Strain of one rib segment of a bonded grid (a geogrid), between two junctions: a row of
+/// `geogrid_strain.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GridSegmentRecord {
+    /// 0-based segment index.
+    pub segment: usize,
+    /// The rib runs along x (the shear direction); else along y.
+    pub along_x: bool,
+    /// Current (x, y) of the segment's first junction, m.
+    pub start_m: [f64; 2],
+    /// Current (x, y) of its second junction, m.
+    pub end_m: [f64; 2],
+    /// (ℓ − ℓ0)/ℓ0 of the junction-to-junction distance.
+    pub axial_strain: f64,
+    /// Strain in the shear direction: ∂u_x/∂x along an x-rib, ∂u_x/∂y along a y-rib
+    /// (the change of the x-distance of the two junctions over their rest distance).
+    pub strain_x: f64,
+}
+
+/// Columns of `geogrid_strain.csv`.
+pub const GRID_STRAIN_HEADER: [&str; 10] = [
+    "segment",
+    "rib",
+    "x_m",
+    "y_m",
+    "x_start_m",
+    "y_start_m",
+    "x_end_m",
+    "y_end_m",
+    "strain_x_percent",
+    "axial_strain_percent",
+];
+
+/// Write `geogrid_strain.csv` (`rib` is `x` or `y`; `x_m`, `y_m` the segment's midpoint;
+/// `strain_x_percent` the strain in the shear direction and `axial_strain_percent` the
+/// junction-to-junction strain, %).
+pub fn write_grid_strain_csv(path: &Path, segments: &[GridSegmentRecord]) -> Result<(), DataError> {
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(|e| io_err(path, e))?);
+    let mut s = GRID_STRAIN_HEADER.join(",");
+    s.push('\n');
+    for g in segments {
+        let (a, b) = (g.start_m, g.end_m);
+        s.push_str(&format!(
+            "{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+            g.segment,
+            if g.along_x { "x" } else { "y" },
+            0.5 * (a[0] + b[0]),
+            0.5 * (a[1] + b[1]),
+            a[0],
+            a[1],
+            b[0],
+            b[1],
+            g.strain_x * 100.0,
+            g.axial_strain * 100.0
+        ));
+    }
+    w.write_all(s.as_bytes())
+        .and_then(|_| w.flush())
+        .map_err(|e| io_err(path, e))
+}
+
 /// A CSV table read with its header checked: fields are looked up by column name, and every
 /// error says file, line and column.
 pub struct CsvTable {

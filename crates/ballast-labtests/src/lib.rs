@@ -12,8 +12,17 @@
 //!   contact area (seed 001, Eq. 2–6); [`inertial_number`].
 //! - [`vci`]: the Void Contaminant Index both ways (seed 001 Eq. 1, seed 002 Eq. 2), fines
 //!   volume and count for a target VCI, coal and clay presets.
+//! - [`fines`]: fines placed in the voids of a specimen up to a target VCI by random
+//!   sequential addition on cell grids ([`place_fines`]); VCI, count and overlaps reported.
+//! - [`fouling`]: the two fouling models, fines in the voids or ballast friction reduced by
+//!   VCI (seed 001 Table 2: 0.72 / 0.65 / 0.58 at 20 / 40 / 70 %), selectable.
+//! - [`geogrid`]: a biaxial geogrid of parallel-bonded spheres (seed 003), its clamps, and
+//!   the strain of its ribs in the shear direction (CSV, maximum).
 
 mod direct_shear;
+pub mod fines;
+pub mod fouling;
+pub mod geogrid;
 mod gradation;
 pub mod prepare;
 pub mod scaling;
@@ -22,6 +31,8 @@ mod specimen;
 pub mod vci;
 
 pub use direct_shear::{d50_m, inertial_number, DirectShearSaved, DirectShearTest, ShearState};
+pub use fines::{place_fines, FinesError, FinesOptions, FinesPlacement};
+pub use fouling::{ballast_friction_for_vci, FoulingModel};
 pub use gradation::Gradation;
 pub use prepare::{prepare, Preparation};
 pub use scene::{DirectShearScene, Shape};

@@ -13,6 +13,7 @@ use ballast_core::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::timestep::{body_critical_time_step, largest_pair_stiffness};
 use crate::{SolverError, World};
 
 /// Bonds per parallel work item.
@@ -38,9 +39,10 @@ pub struct Bond {
 pub struct BondSet {
     bonds: Vec<Bond>,
     broken: u64,
-    /// This step's loads, one slot per bond (not saved: recomputed every step).
+    /// This step's loads, one slot per bond, with the energy the bond held before this
+    /// update (not saved: recomputed every step).
     #[serde(skip)]
-    loads: Vec<(BondLoad, Vec3)>,
+    loads: Vec<(BondLoad, Vec3, f64)>,
 }
 
 /// A bond as plain data, for output (e.g. the strain field of a geogrid).
@@ -112,7 +114,9 @@ fn geometry(a: Vec3, ra: f64, b: Vec3, rb: f64) -> (Vec3, f64, Vec3) {
 
 impl World {
     /// Bond sphere `sphere_i` to sphere `sphere_j` (different bodies) with a parallel bond;
-    /// returns the bond's index. The normal points from `sphere_i` to `sphere_j`.
+    /// returns the bond's index. The normal points from `sphere_i` to `sphere_j`. The bond's
+    /// stiffness lowers the world's critical time step (see [`crate::timestep`]); a step above
+    /// the new critical step is refused at the next [`World::step`].
     pub fn bond(
         &mut self,
         sphere_i: usize,
@@ -121,6 +125,39 @@ impl World {
     ) -> Result<usize, SolverError> {
         parameters.validate().map_err(SolverError::Setup)?;
         self.update_sphere_positions();
+        self.push_bond(sphere_i, sphere_j, parameters)?;
+        self.lower_critical_time_step_for_bonds();
+        Ok(self.bonds.bonds.len() - 1)
+    }
+
+    /// Bond each pair `(sphere_i, sphere_j)` of `pairs`, in order (as [`World::bond`], with
+    /// one update of the critical step at the end); returns the index of the first new bond.
+    /// On an error no bond of `pairs` is kept.
+    pub fn bond_pairs(
+        &mut self,
+        pairs: &[(usize, usize)],
+        parameters: BondParameters,
+    ) -> Result<usize, SolverError> {
+        parameters.validate().map_err(SolverError::Setup)?;
+        self.update_sphere_positions();
+        let first = self.bonds.bonds.len();
+        for &(i, j) in pairs {
+            if let Err(e) = self.push_bond(i, j, parameters) {
+                self.bonds.bonds.truncate(first);
+                return Err(e);
+            }
+        }
+        self.lower_critical_time_step_for_bonds();
+        Ok(first)
+    }
+
+    /// Add one bond (sphere positions up to date, parameters checked).
+    fn push_bond(
+        &mut self,
+        sphere_i: usize,
+        sphere_j: usize,
+        parameters: BondParameters,
+    ) -> Result<(), SolverError> {
         let s = &self.spheres;
         let n = s.len();
         for (name, k) in [("sphere_i", sphere_i), ("sphere_j", sphere_j)] {
@@ -150,7 +187,51 @@ impl World {
             initial_length_m: dist,
             state: BondState::default(),
         });
-        Ok(self.bonds.bonds.len() - 1)
+        Ok(())
+    }
+
+    /// Lower `critical_dt_s` by the stiffness of the intact bonds on each body
+    /// ([`crate::timestep::body_critical_time_step`]): the body's largest contact pair
+    /// stiffness plus Σ max(k̄n, k̄s)·A, and Σ max(k̄n·I, k̄s·J) in rotation.
+    fn lower_critical_time_step_for_bonds(&mut self) {
+        let nb = self.bodies.len();
+        let mut k_t = vec![0.0; nb];
+        let mut k_r = vec![0.0; nb];
+        for bond in self.bonds.bonds.iter().filter(|b| !b.state.broken) {
+            let (p, g) = (&bond.law.parameters, &bond.law.section);
+            let kt = p.normal_stiffness_pa_m.max(p.shear_stiffness_pa_m) * g.area_m2;
+            let kr = (p.normal_stiffness_pa_m * g.moment_of_inertia_m4)
+                .max(p.shear_stiffness_pa_m * g.polar_moment_m4);
+            for s in [bond.sphere_i, bond.sphere_j] {
+                let b = self.spheres.body[s as usize] as usize;
+                k_t[b] += kt;
+                k_r[b] += kr;
+            }
+        }
+        let mut used = vec![false; self.materials.len()];
+        for &m in &self.bodies.material {
+            used[m as usize] = true;
+        }
+        for w in &self.walls {
+            used[w.material as usize] = true;
+        }
+        let kmax: Vec<(f64, f64)> = (0..self.materials.len())
+            .map(|m| largest_pair_stiffness(&self.materials, &used, m))
+            .collect();
+        for b in 0..nb {
+            if k_t[b] > 0.0 {
+                let (k, zeta) = kmax[self.bodies.material[b] as usize];
+                let dt = body_critical_time_step(
+                    &self.bodies,
+                    &self.spheres,
+                    b,
+                    k + k_t[b],
+                    k_r[b],
+                    zeta,
+                );
+                self.critical_dt_s = self.critical_dt_s.min(dt);
+            }
+        }
     }
 
     /// Bond every pair of the listed spheres (on different bodies) whose surfaces are at most
@@ -203,9 +284,7 @@ impl World {
             }
         }
         pairs.sort_unstable();
-        for &(a, b) in &pairs {
-            self.bond(a, b, parameters)?;
-        }
+        self.bond_pairs(&pairs, parameters)?;
         Ok(pairs.len())
     }
 
@@ -282,7 +361,7 @@ impl World {
         let set = &mut self.bonds;
         set.loads.clear();
         set.loads
-            .resize(set.bonds.len(), (BondLoad::default(), Vec3::zeros()));
+            .resize(set.bonds.len(), (BondLoad::default(), Vec3::zeros(), 0.0));
         {
             let (vel, omega, pos) = (&b.vel, &b.omega, &b.pos);
             set.bonds
@@ -310,13 +389,15 @@ impl World {
                             mean_angular_velocity_rad_s: (omega[bi] + omega[bj]) * 0.5,
                             dt_s: dt,
                         };
-                        *slot = (bond.law.update(&mut bond.state, &kin), c);
+                        let held = bond.law.strain_energy_j(&bond.state);
+                        *slot = (bond.law.update(&mut bond.state, &kin), c, held);
                     }
                 });
         }
-        for (bond, (load, c)) in set.bonds.iter().zip(set.loads.iter()) {
+        for (bond, (load, c, held)) in set.bonds.iter().zip(set.loads.iter()) {
             if load.broke {
                 set.broken += 1;
+                self.ledger.bond_break_dissipated_j += held;
             }
             if bond.state.broken {
                 continue;

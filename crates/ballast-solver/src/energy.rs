@@ -1,5 +1,6 @@
 //! The energy ledger: what the bodies hold and what left them, so that
-//! kinetic + rotational + strain + gravity + dissipated = initial + boundary work.
+//! kinetic + rotational + strain (contacts and parallel bonds) + gravity + dissipated
+//! = initial + boundary work.
 
 use serde::{Deserialize, Serialize};
 
@@ -12,6 +13,14 @@ pub struct EnergyLedger {
     pub rotational_j: f64,
     /// Elastic energy stored in the contacts.
     pub strain_j: f64,
+    /// Elastic energy stored in the intact parallel bonds (seed 003 Eq. 3–6 springs:
+    /// F̄n²/(2k̄nA) + |F̄s|²/(2k̄sA) + |M̄n|²/(2k̄sJ) + |M̄s|²/(2k̄nI)).
+    #[serde(default)]
+    pub bond_strain_j: f64,
+    /// Elastic energy the bonds held when they broke, since t = 0 (released, so booked as
+    /// dissipated).
+    #[serde(default)]
+    pub bond_break_dissipated_j: f64,
     /// Gravitational potential.
     pub gravity_j: f64,
     /// Dissipated by local and viscous damping since t = 0.
@@ -29,7 +38,9 @@ impl EnergyLedger {
         self.kinetic_j
             + self.rotational_j
             + self.strain_j
+            + self.bond_strain_j
             + self.gravity_j
+            + self.bond_break_dissipated_j
             + self.damping_dissipated_j
             + self.friction_dissipated_j
             - self.boundary_work_j

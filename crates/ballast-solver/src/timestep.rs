@@ -10,6 +10,13 @@
 //! branch gives 2·√(m/(3.5k)) ≈ 1.07·√(m/k). A packed body feels several springs at once, so
 //! runs use a fraction of it (`safety_factor`, 0.2 is the usual choice); a step of one fifth
 //! of 2·√(m/k) for the lightest body is always accepted.
+//!
+//! Parallel bonds add stiffness that is always there: a body's bonds add Σ max(k̄n, k̄s)·A to
+//! its translational stiffness k (they act at the bond centre, off the centre of mass, so
+//! through the same m_eff) and Σ max(k̄n·I, k̄s·J) as a rotational stiffness k_θ, giving
+//! ω² = (k + Σk̄A)/m_eff + k_θ/I_min ([`body_critical_time_step`]). Bonds are made after the
+//! world is built, so [`crate::World::bond`] lowers the world's critical step and a step then
+//! above it is refused (by [`crate::World::step`] and [`crate::World::set_time_step`]).
 
 use ballast_contact::PairParameters;
 use ballast_core::Material;
@@ -51,19 +58,34 @@ pub fn critical_time_step(
     let mut dt = f64::INFINITY;
     for b in 0..bodies.len() {
         let (k, zeta) = kmax[bodies.material[b] as usize];
-        if k <= 0.0 {
-            continue;
-        }
-        let m = bodies.mass[b];
-        let (first, count) = bodies.spheres[b];
-        let lever = (first..first + count)
-            .map(|s| spheres.offset[s as usize].norm() + spheres.radius[s as usize])
-            .fold(0.0, f64::max);
-        let inv_m_eff = 1.0 / m + lever * lever / bodies.inertia[b].min();
-        let omega = (k * inv_m_eff).sqrt();
-        dt = dt.min(2.0 / omega * ((1.0 + zeta * zeta).sqrt() - zeta));
+        dt = dt.min(body_critical_time_step(bodies, spheres, b, k, 0.0, zeta));
     }
     dt
+}
+
+/// Critical step of body `b` on a translational stiffness `k_n_m` (N/m, acting at its
+/// spheres' surfaces) and a rotational stiffness `k_rot_n_m_rad` (N·m/rad), with damping
+/// ratio `zeta`: (2/ω)(√(1+ζ²) − ζ), ω² = k/m_eff + k_θ/I_min (infinite when both are zero).
+pub fn body_critical_time_step(
+    bodies: &Bodies,
+    spheres: &Spheres,
+    b: usize,
+    k_n_m: f64,
+    k_rot_n_m_rad: f64,
+    zeta: f64,
+) -> f64 {
+    if k_n_m <= 0.0 && k_rot_n_m_rad <= 0.0 {
+        return f64::INFINITY;
+    }
+    let m = bodies.mass[b];
+    let (first, count) = bodies.spheres[b];
+    let lever = (first..first + count)
+        .map(|s| spheres.offset[s as usize].norm() + spheres.radius[s as usize])
+        .fold(0.0, f64::max);
+    let i_min = bodies.inertia[b].min();
+    let inv_m_eff = 1.0 / m + lever * lever / i_min;
+    let omega = (k_n_m * inv_m_eff + k_rot_n_m_rad / i_min).sqrt();
+    2.0 / omega * ((1.0 + zeta * zeta).sqrt() - zeta)
 }
 
 /// Resolve the requested step against the critical estimate.

@@ -231,6 +231,13 @@ pub struct World {
 impl World {
     /// Advance one step. On error the state is left as it was at the failing step.
     pub fn step(&mut self) -> Result<(), SolverError> {
+        if self.dt_s > self.critical_dt_s {
+            // Bonds made after the build can lower the critical step below the one chosen.
+            return Err(SolverError::TimeStepTooLarge {
+                requested_s: self.dt_s,
+                critical_s: self.critical_dt_s,
+            });
+        }
         self.update_sphere_positions();
         self.update_contact_lists(false);
         self.compute_contact_forces()?;
@@ -388,6 +395,7 @@ impl World {
         e.rotational_j = rot;
         e.gravity_j = grav;
         e.strain_j = strain;
+        e.bond_strain_j = self.bond_strain_energy_j();
         e
     }
 }

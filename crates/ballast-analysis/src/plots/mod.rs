@@ -4,6 +4,7 @@
 
 mod chart;
 mod curves;
+mod geogrid;
 mod state;
 
 use std::path::Path;
@@ -14,6 +15,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub use curves::{EnvelopeFigure, HistogramFigure, StressDilatancyFigure};
+pub use geogrid::GeogridStrainFigure;
 pub use state::{DepthFigure, DisplacementFigure, ForceChainFigure, RoseFigure};
 
 /// Where DejaVu Sans is on Debian-like systems (`fonts-dejavu-core`).
