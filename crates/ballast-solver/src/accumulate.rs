@@ -2,14 +2,16 @@
 //!
 //! Each pair writes only its own slot; each body then sums its incidences in list order. No
 //! atomics and no order that depends on the thread count, so the bits never change with it.
+//! The per-body sum ([`body_load`]) is called from the body pass of `integrate.rs`, so a body's
+//! load is summed and used while its state is in cache, in one sweep over the bodies.
 
 use ballast_contact::narrow::sphere_sphere;
 use ballast_contact::{ContactForce, ContactHistory, ContactKinematics, Overlap};
 use ballast_core::Vec3;
 use rayon::prelude::*;
 
-use crate::contacts::{PairOut, SIDE_J};
-use crate::integrate::ordered_sum;
+use crate::contacts::{ContactSet, PairOut, SIDE_J};
+use crate::integrate::BodyChunk;
 use crate::{SolverError, World};
 
 impl PairOut {
@@ -37,6 +39,79 @@ pub(crate) const CHUNK: usize = 1024;
 pub(crate) struct ChunkStats {
     worst_fraction: f64,
     worst_pair: u32,
+    /// Some touching pair of the chunk carried a dashpot force.
+    dashpot: bool,
+}
+
+/// What the contacts (and gravity) of one body add up to this step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BodyLoad {
+    /// Unbalanced force, N.
+    pub force: Vec3,
+    /// Unbalanced torque about the centre of mass, N·m.
+    pub torque: Vec3,
+    /// Dashpot part of force and torque (zero unless summed with `DASHPOTS`).
+    pub dashpot: (Vec3, Vec3),
+    /// Slip energy booked to the body: half of each body–body contact, all of a wall contact, J.
+    pub slip: f64,
+}
+
+/// Sum the touching incidences of body `k` (centre of mass `x`, weight `weight`) in list
+/// order. With `DASHPOTS = false` the dashpot parts are not read: the pair loop found none
+/// this step, so they are all zero.
+///
+/// Slip energy is summed per body, then over bodies in fixed chunks: the total does not depend
+/// on which non-touching candidates the neighbour list happens to hold (restarts stay exact).
+#[inline(always)]
+pub(crate) fn body_load<const DASHPOTS: bool>(
+    c: &ContactSet,
+    k: usize,
+    x: Vec3,
+    weight: Vec3,
+) -> BodyLoad {
+    let mut l = BodyLoad {
+        force: weight,
+        torque: Vec3::zeros(),
+        dashpot: (Vec3::zeros(), Vec3::zeros()),
+        slip: 0.0,
+    };
+    for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
+        let p = (e & !SIDE_J) as usize;
+        // `live` equals `out[p].active` after the pair loop, and is dense.
+        if !c.live[p] {
+            continue;
+        }
+        let o = &c.out[p];
+        let on_j = e & SIDE_J != 0;
+        let (fk, mk) = if on_j {
+            (o.force, o.moment)
+        } else {
+            (-o.force, -o.moment)
+        };
+        l.force += fk;
+        l.torque += (o.point - x).cross(&fk) + mk;
+        if DASHPOTS {
+            let dk = if on_j { o.damp_force } else { -o.damp_force };
+            l.dashpot.0 += dk;
+            l.dashpot.1 += (o.point - x).cross(&dk);
+        }
+        l.slip += 0.5 * o.friction;
+    }
+    for &e in &c.body_wall_inc[c.body_wall_start[k] as usize..c.body_wall_start[k + 1] as usize] {
+        let o = &c.wall_out[e as usize];
+        if !o.active {
+            continue;
+        }
+        let fk = -o.force;
+        l.force += fk;
+        l.torque += (o.point - x).cross(&fk) - o.moment;
+        if DASHPOTS {
+            l.dashpot.0 -= o.damp_force;
+            l.dashpot.1 -= (o.point - x).cross(&o.damp_force);
+        }
+        l.slip += o.friction;
+    }
+    l
 }
 
 impl World {
@@ -93,6 +168,7 @@ impl World {
                     };
                     let idx = s.material[i] as usize * nm + s.material[j] as usize;
                     let f = laws[idx].force(&params[idx], &kin, &mut hist[k]);
+                    st.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
                     let frac = ov.depth_m / ri.min(rj);
                     if frac > st.worst_fraction {
                         st.worst_fraction = frac;
@@ -102,10 +178,12 @@ impl World {
                 }
             });
         let mut worst = (0.0, 0u32, false);
+        let mut dashpots = false;
         for st in stats.iter() {
             if st.worst_fraction > worst.0 {
                 worst = (st.worst_fraction, st.worst_pair, false);
             }
+            dashpots |= st.dashpot;
         }
 
         // Sphere–wall pairs (few: sequential keeps it simple and ordered).
@@ -131,11 +209,14 @@ impl World {
             };
             let idx = s.material[si] as usize * nm + wall.material as usize;
             let f = laws[idx].force(&params[idx], &kin, &mut c.wall_hist[k]);
+            dashpots |= f.damping_force_on_j_n != Vec3::zeros();
             if ov.depth_m / r > worst.0 {
                 worst = (ov.depth_m / r, k as u32, true);
             }
             c.wall_out[k] = PairOut::touching(&f, &ov);
         }
+
+        self.scratch.dashpots = dashpots;
 
         if worst.0 > self.max_overlap_fraction {
             let message = if worst.2 {
@@ -167,7 +248,18 @@ impl World {
         Ok(())
     }
 
+    /// Sum every body's load into `bodies.force`/`torque` (and the dashpot parts into the
+    /// scratch), for steps where bonds add their forces before the body pass; books the slip
+    /// energy.
     pub(crate) fn accumulate_forces(&mut self) {
+        if self.scratch.dashpots {
+            self.accumulate_forces_with::<true>();
+        } else {
+            self.accumulate_forces_with::<false>();
+        }
+    }
+
+    fn accumulate_forces_with<const DASHPOTS: bool>(&mut self) {
         let g = self.gravity_m_s2;
         let c = &self.contacts;
         let b = &mut self.bodies;
@@ -176,63 +268,39 @@ impl World {
         let damp = &mut self.scratch.damp;
         damp.clear();
         damp.resize(n, (Vec3::zeros(), Vec3::zeros()));
-        // Slip energy is summed per body (half of each body–body contact, all of a wall
-        // contact), then over bodies in fixed chunks: the total does not depend on which
-        // non-touching candidates the neighbour list happens to hold (restarts stay exact).
-        let friction = &mut self.scratch.friction;
-        friction.clear();
-        friction.resize(n, 0.0);
-        b.force
-            .par_iter_mut()
-            .zip(b.torque.par_iter_mut())
-            .zip(damp.par_iter_mut().zip(friction.par_iter_mut()))
+        let sums = &mut self.scratch.body_chunks;
+        sums.clear();
+        sums.resize(n.div_ceil(CHUNK), BodyChunk::default());
+        (
+            b.force.par_chunks_mut(CHUNK),
+            b.torque.par_chunks_mut(CHUNK),
+            damp.par_chunks_mut(CHUNK),
+            sums.par_iter_mut(),
+        )
+            .into_par_iter()
             .enumerate()
-            .with_min_len(1024)
-            .for_each(|(k, ((force, torque), (damp, slip)))| {
-                let x = pos[k];
-                let mut f = g * mass[k];
-                let mut t = Vec3::zeros();
-                let (mut fd, mut td) = (Vec3::zeros(), Vec3::zeros());
-                let mut fr = 0.0;
-                for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
-                    let p = (e & !SIDE_J) as usize;
-                    // `live` equals `out[p].active` after the pair loop, and is dense.
-                    if !c.live[p] {
-                        continue;
-                    }
-                    let o = &c.out[p];
-                    let (fk, mk, dk) = if e & SIDE_J != 0 {
-                        (o.force, o.moment, o.damp_force)
-                    } else {
-                        (-o.force, -o.moment, -o.damp_force)
-                    };
-                    f += fk;
-                    t += (o.point - x).cross(&fk) + mk;
-                    fd += dk;
-                    td += (o.point - x).cross(&dk);
-                    fr += 0.5 * o.friction;
+            .for_each(|(chunk, (force, torque, damp, sums))| {
+                let base = chunk * CHUNK;
+                for i in 0..force.len() {
+                    let k = base + i;
+                    let l = body_load::<DASHPOTS>(c, k, pos[k], g * mass[k]);
+                    force[i] = l.force;
+                    torque[i] = l.torque;
+                    damp[i] = l.dashpot;
+                    sums.slip += l.slip;
                 }
-                for &e in &c.body_wall_inc
-                    [c.body_wall_start[k] as usize..c.body_wall_start[k + 1] as usize]
-                {
-                    let o = &c.wall_out[e as usize];
-                    if !o.active {
-                        continue;
-                    }
-                    let fk = -o.force;
-                    f += fk;
-                    t += (o.point - x).cross(&fk) - o.moment;
-                    fd -= o.damp_force;
-                    td -= (o.point - x).cross(&o.damp_force);
-                    fr += o.friction;
-                }
-                *force = f;
-                *torque = t;
-                *damp = (fd, td);
-                *slip = fr;
             });
-        self.ledger.friction_dissipated_j +=
-            ordered_sum(&self.scratch.friction, &mut self.scratch.partial);
+        let mut slip = 0.0;
+        for s in sums.iter() {
+            slip += s.slip;
+        }
+        self.ledger.friction_dissipated_j += slip;
+    }
+
+    /// Forces of the bodies on the walls, and the walls' side of the dashpot work (the bodies'
+    /// side is booked in the body pass).
+    pub(crate) fn sum_wall_forces(&mut self) {
+        let c = &self.contacts;
         for w in &mut self.walls {
             w.force_n = Vec3::zeros();
         }
@@ -242,7 +310,6 @@ impl World {
             if o.active {
                 let wall = &mut self.walls[w as usize];
                 wall.force_n += o.force;
-                // the wall's side of the dashpot work (the bodies' side is booked in integrate)
                 self.ledger.damping_dissipated_j -= o.damp_force.dot(&wall.velocity_m_s) * dt;
             }
         }

@@ -11,7 +11,7 @@ use ballast_core::{Quat, Vec3};
 use nalgebra::{Unit, Vector3};
 use rayon::prelude::*;
 
-use crate::accumulate::CHUNK;
+use crate::accumulate::{body_load, CHUNK};
 use crate::{SolverError, World};
 
 #[inline]
@@ -96,102 +96,230 @@ pub(crate) fn free_rotation(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, dt: f64
     q.renormalize_fast();
 }
 
+/// Per-chunk results of the body pass, summed in body order within the chunk (fixed chunks,
+/// so the totals do not depend on the thread count).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct BodyChunk {
+    /// Slip energy booked to the chunk's bodies this step, J.
+    pub slip: f64,
+    /// Work of local damping and dashpots on the chunk's bodies this step, J.
+    pub dissipated: f64,
+    /// First body of the chunk that is not finite or left the domain.
+    pub bad: Option<u32>,
+}
+
+/// What is the same for every body in one step.
+struct Motion {
+    dt: f64,
+    alpha: f64,
+    domain: Option<(Vec3, Vec3)>,
+}
+
+/// One body's state in the step.
+struct BodyState<'a> {
+    x: &'a mut Vec3,
+    v: &'a mut Vec3,
+    w: &'a mut Vec3,
+    q: &'a mut Quat,
+    applied_f: &'a mut Vec3,
+    applied_t: &'a mut Vec3,
+}
+
+/// Advance one body by a leapfrog step under its unbalanced `force` and `torque` (`dashpot`:
+/// their dashpot parts, `None` when there are none). Returns the energy removed by local
+/// damping and dashpots, or NaN when the body is not finite or left the domain.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn advance(
+    m: &Motion,
+    s: BodyState,
+    mass: f64,
+    inertia: &Vec3,
+    isotropic: bool,
+    fixed: bool,
+    force: &Vec3,
+    torque: &Vec3,
+    dashpot: Option<(Vec3, Vec3)>,
+) -> f64 {
+    let (dt, alpha) = (m.dt, m.alpha);
+    let BodyState {
+        x,
+        v,
+        w,
+        q,
+        applied_f,
+        applied_t,
+    } = s;
+    if fixed {
+        *x += *v * dt;
+        turn_by(q, *w * dt);
+        return 0.0;
+    }
+    let mut dissipated = 0.0;
+    // Translation.
+    let f = if alpha > 0.0 {
+        damp(*force, *v, alpha)
+    } else {
+        *force
+    };
+    let v_old = *v;
+    *v += f * (dt / mass);
+    if alpha > 0.0 {
+        let fd = *force - f;
+        dissipated += fd.dot(&(0.5 * (v_old + *v))) * dt;
+    }
+    *x += *v * dt;
+    // Rotation.
+    let t = if alpha > 0.0 {
+        damp(*torque, *w, alpha)
+    } else {
+        *torque
+    };
+    let w_old = *w;
+    if isotropic {
+        *w += t * (dt / inertia.x);
+        turn_by(q, *w * dt);
+    } else {
+        let i = *inertia;
+        let lw = q.transform_vector(&q.inverse_transform_vector(w).component_mul(&i)) + t * dt;
+        let mut lb = q.inverse_transform_vector(&lw);
+        free_rotation(q, &mut lb, &i, dt);
+        *w = q.transform_vector(&lb.component_div(&i));
+    }
+    if alpha > 0.0 {
+        let tdamp = *torque - t;
+        dissipated += tdamp.dot(&(0.5 * (w_old + *w))) * dt;
+    }
+    // Dashpot work with the motion the step really made (mean of the half-step velocities), so
+    // the booked dissipation equals the kinetic energy removed.
+    if let Some((fd, td)) = dashpot {
+        dissipated -= (fd.dot(&(0.5 * (v_old + *v))) + td.dot(&(0.5 * (w_old + *w)))) * dt;
+    }
+    *applied_f = f;
+    *applied_t = t;
+    let outside = m.domain.is_some_and(|(lo, hi)| {
+        x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z
+    });
+    let finite = x.x.is_finite()
+        & x.y.is_finite()
+        & x.z.is_finite()
+        & v.x.is_finite()
+        & v.y.is_finite()
+        & v.z.is_finite()
+        & w.x.is_finite()
+        & w.y.is_finite()
+        & w.z.is_finite();
+    if finite && !outside {
+        dissipated
+    } else {
+        f64::NAN
+    }
+}
+
 impl World {
+    /// Sum each body's contact load and advance it, in one sweep over the bodies (steps
+    /// without bonds: nothing else adds to a body's force between the two).
+    pub(crate) fn accumulate_and_integrate(&mut self) -> Result<(), SolverError> {
+        if self.scratch.dashpots {
+            self.body_pass::<true, true>()
+        } else {
+            self.body_pass::<true, false>()
+        }
+    }
+
+    /// Advance every body under `bodies.force`/`torque` as summed by `accumulate_forces` (and
+    /// added to by bonds).
     pub(crate) fn integrate(&mut self) -> Result<(), SolverError> {
-        let dt = self.dt_s;
-        let alpha = self.local_damping;
-        let domain = self.domain_m;
+        if self.scratch.dashpots {
+            self.body_pass::<false, true>()
+        } else {
+            self.body_pass::<false, false>()
+        }
+    }
+
+    /// The body pass. `SUM_LOADS`: sum each body's load here (and store it in
+    /// `bodies.force`/`torque`) instead of reading it from there. `DASHPOTS`: some contact
+    /// carried a dashpot force this step, so their work is booked.
+    fn body_pass<const SUM_LOADS: bool, const DASHPOTS: bool>(
+        &mut self,
+    ) -> Result<(), SolverError> {
+        let motion = Motion {
+            dt: self.dt_s,
+            alpha: self.local_damping,
+            domain: self.domain_m,
+        };
+        let g = self.gravity_m_s2;
+        let c = &self.contacts;
         let n = self.bodies.len();
         let b = &mut self.bodies;
-        let diss = &mut self.scratch.body_values;
-        diss.clear();
-        diss.resize(n, 0.0);
+        let sums = &mut self.scratch.body_chunks;
+        sums.clear();
+        sums.resize(n.div_ceil(CHUNK), BodyChunk::default());
+        let damp = &self.scratch.damp;
         let (mass, inertia, iso, fixed) = (&b.mass, &b.inertia, &b.isotropic, &b.fixed);
-        let dashpot = &self.scratch.damp;
-        b.pos
-            .par_iter_mut()
-            .zip(b.vel.par_iter_mut())
-            .zip(b.omega.par_iter_mut())
-            .zip(b.q_wp.par_iter_mut())
-            .zip(diss.par_iter_mut())
-            .zip(
-                b.applied_force
-                    .par_iter_mut()
-                    .zip(b.applied_torque.par_iter_mut()),
-            )
+        (
+            b.pos.par_chunks_mut(CHUNK),
+            b.vel.par_chunks_mut(CHUNK),
+            b.omega.par_chunks_mut(CHUNK),
+            b.q_wp.par_chunks_mut(CHUNK),
+            b.force.par_chunks_mut(CHUNK),
+            b.torque.par_chunks_mut(CHUNK),
+            b.applied_force.par_chunks_mut(CHUNK),
+            b.applied_torque.par_chunks_mut(CHUNK),
+            sums.par_iter_mut(),
+        )
+            .into_par_iter()
             .enumerate()
-            .with_min_len(512)
-            .for_each(|(k, (((((x, v), w), q), d), (applied_f, applied_t)))| {
-                let (force, torque) = (&b.force[k], &b.torque[k]);
-                if fixed[k] {
-                    *x += *v * dt;
-                    turn_by(q, *w * dt);
-                    return;
+            .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums))| {
+                let base = chunk * CHUNK;
+                for i in 0..x.len() {
+                    let k = base + i;
+                    let dashpot = if SUM_LOADS {
+                        let l = body_load::<DASHPOTS>(c, k, x[i], g * mass[k]);
+                        force[i] = l.force;
+                        torque[i] = l.torque;
+                        sums.slip += l.slip;
+                        DASHPOTS.then_some(l.dashpot)
+                    } else {
+                        DASHPOTS.then(|| damp[k])
+                    };
+                    let state = BodyState {
+                        x: &mut x[i],
+                        v: &mut v[i],
+                        w: &mut w[i],
+                        q: &mut q[i],
+                        applied_f: &mut af[i],
+                        applied_t: &mut at[i],
+                    };
+                    let d = advance(
+                        &motion,
+                        state,
+                        mass[k],
+                        &inertia[k],
+                        iso[k],
+                        fixed[k],
+                        &force[i],
+                        &torque[i],
+                        dashpot,
+                    );
+                    // A bad body poisons the chunk's sum; remember the first one for the message.
+                    if d.is_nan() && sums.bad.is_none() {
+                        sums.bad = Some(k as u32);
+                    }
+                    sums.dissipated += d;
                 }
-                let mut dissipated = 0.0;
-                // Translation.
-                let f = if alpha > 0.0 {
-                    damp(*force, *v, alpha)
-                } else {
-                    *force
-                };
-                let v_old = *v;
-                *v += f * (dt / mass[k]);
-                if alpha > 0.0 {
-                    let fd = *force - f;
-                    dissipated += fd.dot(&(0.5 * (v_old + *v))) * dt;
-                }
-                *x += *v * dt;
-                // Rotation.
-                let t = if alpha > 0.0 {
-                    damp(*torque, *w, alpha)
-                } else {
-                    *torque
-                };
-                let w_old = *w;
-                if iso[k] {
-                    *w += t * (dt / inertia[k].x);
-                    turn_by(q, *w * dt);
-                } else {
-                    let i = inertia[k];
-                    let lw = q.transform_vector(&q.inverse_transform_vector(w).component_mul(&i))
-                        + t * dt;
-                    let mut lb = q.inverse_transform_vector(&lw);
-                    free_rotation(q, &mut lb, &i, dt);
-                    *w = q.transform_vector(&lb.component_div(&i));
-                }
-                if alpha > 0.0 {
-                    let tdamp = *torque - t;
-                    dissipated += tdamp.dot(&(0.5 * (w_old + *w))) * dt;
-                }
-                // Dashpot work with the motion the step really made (mean of the half-step
-                // velocities), so the booked dissipation equals the kinetic energy removed.
-                let (fd, td) = dashpot[k];
-                dissipated -= (fd.dot(&(0.5 * (v_old + *v))) + td.dot(&(0.5 * (w_old + *w)))) * dt;
-                *applied_f = f;
-                *applied_t = t;
-                let outside = domain.is_some_and(|(lo, hi)| {
-                    x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z
-                });
-                let finite = x.x.is_finite()
-                    & x.y.is_finite()
-                    & x.z.is_finite()
-                    & v.x.is_finite()
-                    & v.y.is_finite()
-                    & v.z.is_finite()
-                    & w.x.is_finite()
-                    & w.y.is_finite()
-                    & w.z.is_finite();
-                // A bad body poisons its slot; the ordered sum below finds it.
-                *d = if finite && !outside {
-                    dissipated
-                } else {
-                    f64::NAN
-                };
             });
-        let total = ordered_sum(diss, &mut self.scratch.partial);
-        if total.is_nan() {
-            let k = diss.iter().position(|d| d.is_nan()).unwrap_or(0);
+        let (mut slip, mut dissipated, mut bad) = (0.0, 0.0, None);
+        for s in sums.iter() {
+            slip += s.slip;
+            dissipated += s.dissipated;
+            bad = bad.or(s.bad);
+        }
+        if SUM_LOADS {
+            self.ledger.friction_dissipated_j += slip;
+        }
+        if bad.is_some() || dissipated.is_nan() {
+            let k = bad.unwrap_or(0) as usize;
             let (x, v) = (self.bodies.pos[k], self.bodies.vel[k]);
             let what = if x.iter().chain(v.iter()).all(|c| c.is_finite()) {
                 format!(
@@ -207,20 +335,9 @@ impl World {
                 message: what,
             });
         }
-        self.ledger.damping_dissipated_j += total;
+        self.ledger.damping_dissipated_j += dissipated;
         Ok(())
     }
-}
-
-/// Sum in fixed-size chunks, then the chunk sums in order: the same bits for any thread count.
-pub(crate) fn ordered_sum(values: &[f64], partial: &mut Vec<f64>) -> f64 {
-    partial.clear();
-    partial.resize(values.len().div_ceil(CHUNK), 0.0);
-    values
-        .par_chunks(CHUNK)
-        .zip(partial.par_iter_mut())
-        .for_each(|(c, p)| *p = c.iter().sum());
-    partial.iter().sum()
 }
 
 #[cfg(test)]

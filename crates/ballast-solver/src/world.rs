@@ -181,12 +181,13 @@ fn check_wall(k: usize, w: &WallDef) -> Result<(), SolverError> {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
     pub chunk_stats: Vec<crate::accumulate::ChunkStats>,
-    pub body_values: Vec<f64>,
-    pub partial: Vec<f64>,
-    /// Dashpot force and torque on each body this step.
+    /// Per-chunk sums of the body pass.
+    pub body_chunks: Vec<crate::integrate::BodyChunk>,
+    /// Dashpot force and torque on each body this step (only on steps with bonds, where the
+    /// loads are summed before the body pass).
     pub damp: Vec<(Vec3, Vec3)>,
-    /// Slip energy booked to each body this step.
-    pub friction: Vec<f64>,
+    /// Some contact carried a dashpot force this step.
+    pub dashpots: bool,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -234,9 +235,15 @@ impl World {
         self.update_sphere_positions();
         self.update_contact_lists(false);
         self.compute_contact_forces()?;
-        self.accumulate_forces();
-        self.apply_bond_forces();
-        self.integrate()?;
+        self.sum_wall_forces();
+        if self.bonds.is_empty() {
+            self.accumulate_and_integrate()?;
+        } else {
+            // Bonds add to the summed loads before any body moves.
+            self.accumulate_forces();
+            self.apply_bond_forces();
+            self.integrate()?;
+        }
         self.move_walls();
         self.step += 1;
         self.time_s += self.dt_s;
