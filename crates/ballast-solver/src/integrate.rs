@@ -54,7 +54,8 @@ fn principal_turn(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, axis: usize, h: f
 /// Turn `q` by the rotation vector `phi` (world frame): q ← exp(φ/2)·q, exactly. For the tiny
 /// angles of a DEM step the half-angle sine and cosine come from their Taylor series, which
 /// below |φ| = 1e-2 agree with the functions to machine precision (first omitted term
-/// θ⁶/46080 < 2e-17) and cost a few multiplications instead of `sin_cos`.
+/// θ⁶/46080 < 2e-17) and cost a few multiplications instead of `sin_cos`. `q` must be a unit
+/// quaternion to round-off (as every orientation of the world is).
 #[inline]
 pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
     let t2 = phi.norm_squared();
@@ -81,7 +82,10 @@ pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
         c * y - dx * z + dy * w + dz * x,
         c * z + dx * y - dy * x + dz * w,
     );
-    *q = Quat::new_unchecked(r / r.norm());
+    // [c, d] is a unit quaternion to round-off, so |r|² = 1 + ε with ε ~ 1e-16: one Newton
+    // step for 1/|r|, (3 − |r|²)/2, normalises as exactly as a square root and a division
+    // (error O(ε²)), at the cost of a multiplication.
+    *q = Quat::new_unchecked(r * (0.5 * (3.0 - r.norm_squared())));
 }
 
 /// One free-rotation drift of `dt` by the symmetric splitting.
