@@ -109,9 +109,12 @@ pub struct Bodies {
     pub force: Vec<Vec3>,
     /// Unbalanced torque of the last step about the centre of mass, N·m.
     pub torque: Vec<Vec3>,
-    /// Force actually applied at the last step (after local damping), N.
+    /// Force actually applied at the last step (after local damping), N. Written only on
+    /// steps with local damping: without it the applied force is `force`, and
+    /// [`World::applied_force`](crate::World::applied_force) answers for either case.
     pub applied_force: Vec<Vec3>,
-    /// Torque actually applied at the last step (after local damping), N·m.
+    /// Torque actually applied at the last step (after local damping), N·m; written as
+    /// `applied_force` is ([`World::applied_torque`](crate::World::applied_torque)).
     pub applied_torque: Vec<Vec3>,
 }
 

@@ -70,7 +70,7 @@ impl World {
     /// A copy of the whole state.
     pub fn save_state(&self) -> WorldState {
         WorldState {
-            bodies: self.bodies.clone(),
+            bodies: self.bodies_with_applied_loads(),
             spheres: self.spheres.clone(),
             walls: self.walls.clone(),
             materials: self.materials.clone(),
@@ -117,6 +117,7 @@ impl World {
             max_overlap_fraction: s.max_overlap_fraction,
             scratch: Scratch::default(),
             bonds: s.bonds,
+            applied_is_unbalanced: false,
         };
         w.contacts.restore_outputs();
         w.update_sphere_positions();

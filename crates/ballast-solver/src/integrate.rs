@@ -199,8 +199,12 @@ fn advance(
     if let Some((fd, td)) = dashpot {
         dissipated -= (fd.dot(&(0.5 * (v_old + *v))) + td.dot(&(0.5 * (w_old + *w)))) * dt;
     }
-    *applied_f = f;
-    *applied_t = t;
+    // Without local damping the applied load is the unbalanced one: not stored again (see
+    // `World::applied_force`).
+    if alpha > 0.0 {
+        *applied_f = f;
+        *applied_t = t;
+    }
     let outside = m.domain.is_some_and(|(lo, hi)| {
         x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z
     });
@@ -253,6 +257,9 @@ impl World {
             domain: self.domain_m,
         };
         let g = self.gravity_m_s2;
+        // `advance` stores the applied load exactly when it damps.
+        let stores_applied = motion.alpha > 0.0;
+        self.applied_is_unbalanced = !stores_applied;
         let c = &self.contacts;
         let n = self.bodies.len();
         let b = &mut self.bodies;

@@ -145,6 +145,7 @@ impl WorldBuilder {
             max_overlap_fraction: self.max_overlap_fraction,
             scratch: Scratch::default(),
             bonds: BondSet::default(),
+            applied_is_unbalanced: false,
         };
         world.update_sphere_positions();
         world.update_contact_lists(true);
@@ -227,6 +228,9 @@ pub struct World {
     pub max_overlap_fraction: f64,
     pub(crate) scratch: Scratch,
     pub(crate) bonds: BondSet,
+    /// The last step had no local damping, so it did not store `bodies.applied_*`: the applied
+    /// load is `bodies.force`/`torque`.
+    pub(crate) applied_is_unbalanced: bool,
 }
 
 impl World {
@@ -336,6 +340,34 @@ impl World {
         }
     }
 
+    /// Force actually applied to body `k` at the last step (after local damping), N.
+    pub fn applied_force(&self, k: usize) -> Vec3 {
+        if self.applied_is_unbalanced {
+            self.bodies.force[k]
+        } else {
+            self.bodies.applied_force[k]
+        }
+    }
+
+    /// Torque actually applied to body `k` at the last step (after local damping), N·m.
+    pub fn applied_torque(&self, k: usize) -> Vec3 {
+        if self.applied_is_unbalanced {
+            self.bodies.torque[k]
+        } else {
+            self.bodies.applied_torque[k]
+        }
+    }
+
+    /// The bodies with `applied_force`/`applied_torque` filled in (for saving the state).
+    pub(crate) fn bodies_with_applied_loads(&self) -> Bodies {
+        let mut b = self.bodies.clone();
+        if self.applied_is_unbalanced {
+            b.applied_force.clone_from(&b.force);
+            b.applied_torque.clone_from(&b.torque);
+        }
+        b
+    }
+
     /// The energy ledger now (strain energy from the last force evaluation).
     pub fn energy(&self) -> EnergyLedger {
         let mut e = self.ledger;
@@ -350,11 +382,11 @@ impl World {
             let v = if b.fixed[k] {
                 v
             } else {
-                v - b.applied_force[k] * (0.5 * dt / m)
+                v - self.applied_force(k) * (0.5 * dt / m)
             };
             kin += 0.5 * m * v.norm_squared();
             let tb = b.q_wp[k]
-                .inverse_transform_vector(&b.applied_torque[k])
+                .inverse_transform_vector(&self.applied_torque(k))
                 .component_div(&b.inertia[k]);
             let wb = b.q_wp[k].inverse_transform_vector(&b.omega[k])
                 - if b.fixed[k] {
