@@ -56,7 +56,8 @@ fn principal_turn(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, axis: usize, h: f
 /// below |φ| = 1e-2 agree with the functions to machine precision (first omitted term
 /// θ⁶/46080 < 2e-17) and cost a few multiplications instead of `sin_cos`. `q` must be a unit
 /// quaternion to round-off (as every orientation of the world is).
-#[inline]
+// Always inlined: called once per body per step, and as a call it passes φ through memory.
+#[inline(always)]
 pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
     let t2 = phi.norm_squared();
     if t2 == 0.0 {

@@ -16,7 +16,9 @@ use super::{ContactForce, ContactHistory, ContactKinematics, ContactLaw, PairPar
 pub struct LinearLaw;
 
 impl ContactLaw for LinearLaw {
-    #[inline]
+    // Always inlined into the pair loop: as a call, the kinematics and the result travel
+    // through memory, and the law's square roots cannot overlap with the loop's own work.
+    #[inline(always)]
     fn force(
         &self,
         p: &PairParameters,
