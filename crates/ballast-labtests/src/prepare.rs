@@ -271,7 +271,8 @@ pub fn prepare(
         let servo = ServoPlate {
             target_stress_pa: sp.precompaction_stress_pa,
             alpha: scene.test.servo_alpha,
-            max_speed_m_s: scene.test.servo_max_speed_m_s,
+            // Preparation need not be slow: it ends only once the packing is at rest.
+            max_speed_m_s: 1.0,
             contact_stiffness_n_m: pair_kn(&world),
             integral_fraction: 0.0,
             integral_m_s: 0.0,
