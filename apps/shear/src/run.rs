@@ -4,7 +4,15 @@
 //! at σn, shear the lower half at constant velocity to the scene's displacement. Outputs in
 //! `--out`: `curve.csv`, `curve.svg`, `summary.json`, `specimen.json` and
 //! `states/<label>/` at 0, 3, 5, 10 % shear strain and at the end.
+//!
+//! Fouled specimens (`[fouling]`, `--fouling coal|clay|reduced-friction --vci PERCENT`): the
+//! fines are placed in the voids of the prepared (or loaded) specimen, then the test
+//! consolidates (the fines settle under the servo) and shears; with reduced friction the
+//! ballast friction is lowered instead. A `[geogrid]` is laid at the shear plane before the
+//! ballast is placed; its strain is written with every state and at the end.
 
+mod fouling;
+mod geogrid;
 mod outputs;
 mod plot;
 
@@ -15,7 +23,7 @@ use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
 use ballast_labtests::{
-    prepare, DirectShearSaved, DirectShearScene, DirectShearTest, Shape, Specimen,
+    prepare, DirectShearSaved, DirectShearScene, DirectShearTest, SceneFines, Shape, Specimen,
 };
 use clap::Args;
 use serde::{Deserialize, Serialize};
@@ -54,6 +62,13 @@ pub struct RunArgs {
     /// Also run at half the shear rate on the same specimen and report the peak difference.
     #[arg(long)]
     pub rate_check: bool,
+    /// Fouling: `coal` or `clay` fines in the voids, or `reduced-friction` (ballast friction
+    /// lowered by VCI); overrides the scene's [fouling].
+    #[arg(long)]
+    pub fouling: Option<String>,
+    /// Void Contaminant Index of the fouling, % (overrides fouling.vci_percent).
+    #[arg(long)]
+    pub vci: Option<f64>,
     #[command(flatten)]
     pub recording: Recording,
 }
@@ -87,6 +102,7 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     if args.spheres {
         scene.specimen.shape = Shape::Spheres;
     }
+    fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci)?;
     scene.validate()?;
     Ok(scene)
 }
@@ -130,8 +146,13 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         }
     };
     specimen.save(&out.join("specimen.json"))?;
+    let (fines, report) = fouling::place(&scene, &specimen)?;
     let opts = args.recording.clone();
-    let summary = shear(&scene, &specimen, out, &stop, started, &opts)?;
+    let add = Additions {
+        fines: fines.as_ref(),
+        report: report.clone(),
+    };
+    let summary = shear(&scene, &specimen, &add, out, &stop, started, &opts)?;
     println!(
         "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
         summary.peak_shear_stress_kpa,
@@ -149,6 +170,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         let s2 = shear(
             &slow,
             &specimen,
+            &add,
             &dir,
             &stop,
             Instant::now(),
@@ -180,6 +202,16 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
             .map_err(|e| format!("{}: {e}", p.display()))?;
     }
+    if let (Some(n), Some(v)) = (summary.fines, summary.vci_percent) {
+        println!("fines:    {n} in the voids, VCI {v:.2} %");
+    }
+    if let Some(b) = summary.broken_bonds {
+        println!(
+            "geogrid:  {b} broken bonds, max strain {:.3} % ({})",
+            summary.geogrid_max_strain_percent.unwrap_or(0.0),
+            out.join("geogrid_strain.csv").display()
+        );
+    }
     println!("curve:    {}", out.join("curve.csv").display());
     println!("picture:  {}", out.join("curve.svg").display());
     println!("summary:  {}", out.join("summary.json").display());
@@ -202,6 +234,14 @@ pub struct ShearProgress {
     total: u64,
     inertial: f64,
     wall_seconds_before: f64,
+    fouling: Option<fouling::FoulingReport>,
+    geogrid_max_strain_percent: Option<f64>,
+}
+
+/// Fines placed for the run (shared by the rate check) and what the summary says of them.
+struct Additions<'a> {
+    fines: Option<&'a SceneFines>,
+    report: Option<fouling::FoulingReport>,
 }
 
 /// A checkpoint of `shear run`: scene, specimen, test and progress.
@@ -217,12 +257,22 @@ pub struct RunCheckpoint {
 fn shear(
     scene: &DirectShearScene,
     specimen: &Specimen,
+    add: &Additions,
     out: &Path,
     stop: &StopFlag,
     started: Instant,
     opts: &Recording,
 ) -> Result<Summary, String> {
-    let mut test = DirectShearTest::new(scene, specimen)?;
+    let mut test = DirectShearTest::with_fines(scene, specimen, add.fines)?;
+    eprintln!(
+        "{} bodies ({} spheres), {} bonds: Δt = {:.3e} s ({} of the critical {:.3e} s)",
+        test.world.bodies.len(),
+        test.world.spheres.len(),
+        test.world.bond_set().len(),
+        test.world.dt_s,
+        scene.test.safety_factor,
+        test.world.critical_dt_s
+    );
     let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
     let steps = test.consolidate(consolidation_max)?;
     eprintln!(
@@ -231,6 +281,13 @@ fn shear(
         test.porosity(),
         test.world.unbalanced_force_ratio()
     );
+    if let Some((touching, speed)) = test.fines_state() {
+        eprintln!(
+            "fines at the start of shearing: {:.0} % touching a particle, a wall or a fine, mean speed {:.1e} m/s",
+            100.0 * touching,
+            speed
+        );
+    }
     let total = test.steps_for(scene.test.shear_displacement_m);
     let inertial = test.inertial_number();
     eprintln!(
@@ -247,6 +304,8 @@ fn shear(
         total,
         inertial,
         wall_seconds_before: 0.0,
+        fouling: add.report.clone(),
+        geogrid_max_strain_percent: None,
     };
     shear_loop(scene, specimen, out, stop, started, opts, test, progress)
 }
@@ -293,6 +352,7 @@ fn shear_loop(
     let h = test.specimen_height_m;
     let total = pr.total;
     let mut rec = Recorders::open(opts)?;
+    let grid = geogrid::rest_grid(scene)?.filter(|_| test.geogrid.is_some());
     let bar = Progress::new(total, "shearing");
     let every = scene.test.output_every_m;
     let target_kpa = scene.test.normal_stress_pa * 1e-3;
@@ -328,7 +388,11 @@ fn shear_loop(
             while pr.next_state < STATE_STRAINS.len()
                 && p.shear_strain_percent >= STATE_STRAINS[pr.next_state].0
             {
-                write_state(out, STATE_STRAINS[pr.next_state].1, &test.world, &p)?;
+                let label = STATE_STRAINS[pr.next_state].1;
+                write_state(out, label, &test.world, &p)?;
+                if let Some(g) = &grid {
+                    geogrid::write_strain(&out.join("states").join(label), g, &test)?;
+                }
                 pr.next_state += 1;
             }
         }
@@ -358,6 +422,10 @@ fn shear_loop(
     let inertial = pr.inertial;
     let last = test.state().curve_point(bx.length_m, h);
     write_state(out, "end", &test.world, &last)?;
+    if let Some(g) = &grid {
+        geogrid::write_strain(&out.join("states").join("end"), g, &test)?;
+        pr.geogrid_max_strain_percent = Some(geogrid::write_strain(out, g, &test)?);
+    }
     write_curve_csv(&out.join("curve.csv"), curve).map_err(|e| e.to_string())?;
     let label = match scene.specimen.shape {
         Shape::Clumps => "clumps",
@@ -388,6 +456,12 @@ fn shear_loop(
         shape: label.into(),
         shear_velocity_m_s: test.shear_velocity_m_s,
         complete,
+        fouling: pr.fouling.as_ref().map(|f| f.model.clone()),
+        fines: pr.fouling.as_ref().and_then(|f| f.fines),
+        vci_percent: pr.fouling.as_ref().map(|f| f.vci_percent),
+        ballast_friction: test.world.materials[0].friction,
+        broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
+        geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
     };
     write_summary(out, &summary)?;
     Ok(summary)

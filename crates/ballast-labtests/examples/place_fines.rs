@@ -58,6 +58,7 @@ fn main() {
         porosity: 0.0,
         templates,
         particles,
+        geogrid_positions_m: None,
     };
     sp.porosity = 1.0 - sp.solid_volume_m3() / (l * b * h);
     let mut o = FinesOptions::from_preset(&COAL, 1);

@@ -3,10 +3,12 @@
 
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
 use ballast_boundary::{ServoPlate, ShearBox, ShearBoxWalls};
-use ballast_core::CurvePoint;
+use ballast_core::{CurvePoint, Vec3};
+use ballast_solver::timestep::TimeStep;
 use ballast_solver::{World, WorldState};
 use serde::{Deserialize, Serialize};
 
+use crate::additions::{FinesInWorld, GridInWorld, SceneFines};
 use crate::prepare::{pair_kn, plate_contacts};
 use crate::scene::DirectShearScene;
 use crate::specimen::{BoxWorld, Specimen};
@@ -36,6 +38,12 @@ pub struct DirectShearTest {
     pub d50_m: f64,
     /// Particle density, kg/m³.
     pub density_kg_m3: f64,
+    /// Bodies `0..ballast_bodies` are the ballast.
+    pub ballast_bodies: usize,
+    /// The fines, when the specimen is fouled by fines.
+    pub fines: Option<FinesInWorld>,
+    /// The geogrid, when there is one.
+    pub geogrid: Option<GridInWorld>,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,
@@ -105,18 +113,69 @@ pub fn inertial_number(
 }
 
 impl DirectShearTest {
-    /// Build the test of `scene` on `specimen` (its own friction, damping and time step).
+    /// Build the test of `scene` on `specimen` (its own friction, damping and time step). With
+    /// `[fouling] model = "fines"` the fines are placed here ([`SceneFines::place`]); the
+    /// `reduced-friction` model lowers the ballast friction; a `[geogrid]` is rebuilt where
+    /// the specimen's preparation left it.
     pub fn new(scene: &DirectShearScene, specimen: &Specimen) -> Result<Self, String> {
+        let fines = SceneFines::place(scene, specimen)?;
+        Self::with_fines(scene, specimen, fines.as_ref())
+    }
+
+    /// As [`DirectShearTest::new`] with fines already placed (`None`: no fines).
+    pub fn with_fines(
+        scene: &DirectShearScene,
+        specimen: &Specimen,
+        fines: Option<&SceneFines>,
+    ) -> Result<Self, String> {
         let bx = scene.shear_box();
         let t = &scene.test;
+        let mut ballast = scene.ballast_material();
+        ballast.friction = scene.test_ballast_friction()?;
+        let mut extra = Vec::new();
+        let mut defs = specimen.body_defs();
+        let ballast_bodies = defs.len();
+        let mut fines_at = None;
+        if let Some(f) = fines {
+            extra.push(f.setup.material.clone());
+            let first = defs.len();
+            defs.extend(f.full_size_body_defs(1 + extra.len()));
+            fines_at = Some((first, f));
+        }
+        let grid = GridInWorld::for_scene(scene, specimen)?;
+        let mut grid_at = None;
+        if let Some(sg) = &grid {
+            extra.push(sg.material.material.clone());
+            let first = defs.len();
+            let mut gd = sg.grid.body_defs(1 + extra.len());
+            for (d, p) in gd.iter_mut().zip(&sg.positions_m) {
+                d.position_m = Vec3::from(*p);
+            }
+            defs.extend(gd);
+            grid_at = Some(first);
+        }
         let bw = BoxWorld {
-            ballast: scene.ballast_material(),
+            ballast,
             walls: scene.wall_material(),
             shear_box: bx,
             local_damping: t.local_damping,
             safety_factor: t.safety_factor,
+            extra_materials: extra,
         };
-        let (world, walls) = bw.build(specimen.body_defs(), specimen.plate_z_m)?;
+        let (mut world, walls) = bw.build(defs, specimen.plate_z_m)?;
+        let fines_in = fines_at.map(|(first, f)| FinesInWorld::new(&mut world, first, f));
+        let mut geogrid = None;
+        if let (Some(sg), Some(first)) = (&grid, grid_at) {
+            let (g, m) = (&sg.grid, &sg.material);
+            // Bonded at the positions the preparation left, so the bonds start unstressed
+            // there; the strain is measured from the grid as generated.
+            g.bond_in_world(&mut world, first, m.bond)
+                .map_err(|e| format!("geogrid: {e}"))?;
+            world
+                .set_time_step(TimeStep::SafetyFactor(t.safety_factor))
+                .map_err(|e| format!("geogrid: {e}"))?;
+            geogrid = Some(GridInWorld::new(g, first));
+        }
         let servo = ServoPlate {
             target_stress_pa: t.normal_stress_pa,
             alpha: t.servo_alpha,
@@ -136,6 +195,9 @@ impl DirectShearTest {
             specimen_height_m: specimen.plate_z_m,
             d50_m: d50_m(specimen),
             density_kg_m3: scene.ballast.density_kg_m3,
+            ballast_bodies,
+            fines: fines_in,
+            geogrid,
             contacts: 0,
             upper_weight_n: 0.0,
             steps: 0,
@@ -148,8 +210,9 @@ impl DirectShearTest {
         self.contacts = plate_contacts(&self.world, &self.walls);
         let plane = 0.5 * self.shear_box.height_m;
         let b = &self.world.bodies;
+        // Clamped geogrid spheres are held by the frame: their weight is not on the plane.
         self.upper_weight_n = (0..b.len())
-            .filter(|&k| b.pos[k].z > plane)
+            .filter(|&k| b.pos[k].z > plane && !b.fixed[k])
             .map(|k| b.mass[k] * G)
             .sum();
     }
@@ -160,9 +223,14 @@ impl DirectShearTest {
         let bx = &self.shear_box;
         let area = contact_area_m2(bx.length_m, bx.width_m, f.shear_displacement_m);
         let fnorm = normal_force_n(f.plate_load_n, self.upper_weight_n, self.plate_weight_n);
+        // A geogrid clamped to the stationary frame passes its pull to it, as the upper walls do.
+        let clamp_n = match &self.geogrid {
+            Some(g) if !g.clamped_to_lower => g.clamp_force_x_n(&self.world),
+            _ => 0.0,
+        };
         ShearState {
             shear_displacement_m: f.shear_displacement_m,
-            shear_stress_pa: f.shear_force_n / area,
+            shear_stress_pa: (f.shear_force_n + clamp_n) / area,
             normal_stress_pa: fnorm / area,
             vertical_displacement_m: f.plate_z_m - self.plate_start_z_m,
         }
@@ -187,6 +255,9 @@ impl DirectShearTest {
             0.0
         };
         self.walls.set_lower_velocity(&mut self.world, vx);
+        if let Some(g) = &self.geogrid {
+            g.move_clamps(&mut self.world, vx);
+        }
         self.world.step().map_err(|e| e.to_string())?;
         self.steps += 1;
         Ok(self.state())
@@ -194,13 +265,21 @@ impl DirectShearTest {
 
     /// Consolidate under the servo until the specimen is in equilibrium under σn: for 1000
     /// steps σn within 1 % of the target and the plate slower than 1 % of the shear velocity,
-    /// and PFC's mean unbalanced-force ratio below 1 % (at most `max_steps`). The plate height
-    /// then becomes the reference of the vertical displacement. Returns the steps taken.
+    /// and PFC's mean unbalanced-force ratio below 1 % (at most `max_steps`); with fines, also
+    /// their mean speed below 1 % of the shear velocity (the ratio alone is ruled by the
+    /// ballast's forces and passes while fines still fall through the voids). Fines placed
+    /// smaller are first grown to full size ([`FinesInWorld::grow`], steps not counted in
+    /// `max_steps`). The plate height then becomes the reference of the vertical displacement.
+    /// Returns the steps taken.
     pub fn consolidate(&mut self, max_steps: u64) -> Result<u64, String> {
+        let mut n = 0;
+        if let Some(f) = self.fines.as_mut() {
+            n += f.grow(&mut self.world)?;
+        }
         let target = self.servo.target_stress_pa;
         let slow = 0.01 * self.shear_velocity_m_s;
         let mut calm = 0;
-        let mut n = 0;
+        let max_steps = max_steps + n;
         while n < max_steps {
             let s = self.step(false)?;
             n += 1;
@@ -210,7 +289,10 @@ impl DirectShearTest {
             } else {
                 calm = 0;
             }
-            if calm >= 1000 && self.world.unbalanced_force_ratio() < 0.01 {
+            if calm >= 1000
+                && self.world.unbalanced_force_ratio() < 0.01
+                && self.fines_mean_speed_m_s().is_none_or(|v| v < slow)
+            {
                 break;
             }
         }
@@ -248,6 +330,8 @@ impl DirectShearTest {
             specimen_height_m: self.specimen_height_m,
             d50_m: self.d50_m,
             density_kg_m3: self.density_kg_m3,
+            ballast_bodies: self.ballast_bodies,
+            geogrid: self.geogrid.clone(),
             contacts: self.contacts,
             upper_weight_n: self.upper_weight_n,
             steps: self.steps,
@@ -267,15 +351,43 @@ impl DirectShearTest {
             specimen_height_m: s.specimen_height_m,
             d50_m: s.d50_m,
             density_kg_m3: s.density_kg_m3,
+            ballast_bodies: s.ballast_bodies,
+            fines: None,
+            geogrid: s.geogrid,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,
         }
     }
 
-    /// Porosity now, 1 − V_solid/(L·B·plate height).
+    /// The fines now: (fraction touching a ballast particle, a wall or another fine, mean
+    /// speed m/s); none without fines. Fines still falling through the voids touch nothing.
+    pub fn fines_state(&self) -> Option<(f64, f64)> {
+        let f = self.fines.as_ref()?;
+        let range = f.first_body..f.first_body + f.count;
+        let mut touching = vec![false; f.count];
+        for c in self.world.snapshot_contacts() {
+            for b in [Some(c.i), c.j].into_iter().flatten() {
+                if range.contains(&b) {
+                    touching[b - f.first_body] = true;
+                }
+            }
+        }
+        let n = f.count.max(1) as f64;
+        let speed = self.fines_mean_speed_m_s()?;
+        Some((touching.iter().filter(|&&t| t).count() as f64 / n, speed))
+    }
+
+    /// Mean speed of the fines, m/s (none without fines).
+    pub fn fines_mean_speed_m_s(&self) -> Option<f64> {
+        let f = self.fines.as_ref()?;
+        let v = &self.world.bodies.vel[f.first_body..f.first_body + f.count];
+        Some(v.iter().map(|v| v.norm()).sum::<f64>() / f.count.max(1) as f64)
+    }
+
+    /// Porosity of the ballast now, 1 − V_ballast/(L·B·plate height).
     pub fn porosity(&self) -> f64 {
-        let v: f64 = self.world.bodies.volume.iter().sum();
+        let v: f64 = self.world.bodies.volume[..self.ballast_bodies].iter().sum();
         let bx = &self.shear_box;
         1.0 - v / (bx.length_m * bx.width_m * self.walls.plate_z_m(&self.world))
     }
@@ -294,6 +406,8 @@ pub struct DirectShearSaved {
     specimen_height_m: f64,
     d50_m: f64,
     density_kg_m3: f64,
+    ballast_bodies: usize,
+    geogrid: Option<GridInWorld>,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,

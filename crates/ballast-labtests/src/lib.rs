@@ -18,7 +18,10 @@
 //!   VCI (seed 001 Table 2: 0.72 / 0.65 / 0.58 at 20 / 40 / 70 %), selectable.
 //! - [`geogrid`]: a biaxial geogrid of parallel-bonded spheres (seed 003), its clamps, and
 //!   the strain of its ribs in the shear direction (CSV, maximum).
+//! - [`additions`]: fines and a geogrid as bodies of the direct shear test's world (from the
+//!   scene's optional `[fouling]` and `[geogrid]` sections).
 
+pub mod additions;
 mod direct_shear;
 pub mod fines;
 pub mod fouling;
@@ -30,6 +33,7 @@ pub mod scene;
 mod specimen;
 pub mod vci;
 
+pub use additions::{FinesInWorld, GridInWorld, SceneFines, SceneGrid};
 pub use direct_shear::{d50_m, inertial_number, DirectShearSaved, DirectShearTest, ShearState};
 pub use fines::{place_fines, FinesError, FinesOptions, FinesPlacement};
 pub use fouling::{ballast_friction_for_vci, FoulingModel};

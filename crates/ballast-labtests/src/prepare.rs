@@ -15,12 +15,24 @@
 //! 4. With `precompaction_stress_pa` > 0 the plate is then servo-controlled at that stress
 //!    until equilibrium again (stress within 2 %, plate at rest, ratio below 1 %).
 //!
+//! With a `[geogrid]` the grid goes in first, as in the laboratory where it is laid between
+//! the halves: its spheres are in the world, flat and held still, before the ballast is
+//! placed; the random placement keeps the shrunk particles out of the slab the grid occupies
+//! (z0 ± r_junction), and the particles then grow and compact around and onto it. While the
+//! specimen is formed the grid meets the ballast with the ballast's stiffness (its own contacts
+//! are 80 times softer, and growing particles would squeeze through them); the test releases
+//! it with its own material, bonds and clamps. The grid's positions are saved with the
+//! specimen.
+//!
 //! The specimen is saved with its plate height and the porosity it has then; the direct shear
 //! test consolidates it under σn before shearing and reports the porosity at that point.
 
 use ballast_boundary::{ServoPlate, ShearBoxWalls};
 use ballast_core::{ClumpTemplate, Rng, Vec3};
+use ballast_solver::timestep::{body_critical_time_step, largest_pair_stiffness, TimeStep};
 use ballast_solver::World;
+
+use crate::geogrid::Geogrid;
 
 use crate::scaling::{bounding_radius_m, equal_volume_scale};
 use crate::scene::{DirectShearScene, Shape};
@@ -63,13 +75,15 @@ struct Growth {
 }
 
 impl Growth {
+    /// Scale the first `radius.len()` spheres (the ballast's; a geogrid after them keeps its
+    /// size).
     fn apply(&self, world: &mut World, t: f64) {
         let g = self.start + (1.0 - self.start) * t;
-        for (k, r) in world.spheres.radius.iter_mut().enumerate() {
-            *r = self.radius[k] * g;
+        for (r, r0) in world.spheres.radius.iter_mut().zip(&self.radius) {
+            *r = r0 * g;
         }
-        for (k, o) in world.spheres.offset.iter_mut().enumerate() {
-            *o = self.offset[k] * g;
+        for (o, o0) in world.spheres.offset.iter_mut().zip(&self.offset) {
+            *o = o0 * g;
         }
         world.invalidate_contact_lists();
     }
@@ -81,6 +95,18 @@ impl Growth {
 pub fn random_placement(
     radii: &[f64],
     size_m: [f64; 3],
+    attempts: usize,
+    rng: &mut Rng,
+) -> Result<Vec<Vec3>, String> {
+    random_placement_avoiding(radii, size_m, None, attempts, rng)
+}
+
+/// As [`random_placement`], keeping every sphere out of the slab `avoid_z_m = (z_lo, z_hi)`
+/// (room left for a geogrid).
+pub fn random_placement_avoiding(
+    radii: &[f64],
+    size_m: [f64; 3],
+    avoid_z_m: Option<(f64, f64)>,
     attempts: usize,
     rng: &mut Rng,
 ) -> Result<Vec<Vec3>, String> {
@@ -101,6 +127,11 @@ pub fn random_placement(
                 rng.range(r, (size_m[1] - r).max(r + 1e-12)),
                 rng.range(r, (size_m[2] - r).max(r + 1e-12)),
             );
+            if let Some((lo, hi)) = avoid_z_m {
+                if p.z + r > lo && p.z - r < hi {
+                    continue;
+                }
+            }
             let c = cell_of(p);
             let mut free = true;
             'cells: for i in c[0].saturating_sub(1)..(c[0] + 2).min(dims[0]) {
@@ -196,9 +227,20 @@ pub fn prepare(
         / box_volume;
     let shrink = (PLACEMENT_FILL / bounding_fill).cbrt().min(1.0);
     let shrunk: Vec<f64> = bounding.iter().map(|r| r * shrink).collect();
-    let centres = random_placement(
+    let grid = match scene.geogrid_spec()? {
+        Some(spec) => Some(Geogrid::generate(&spec).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let avoid = grid.as_ref().map(|g| {
+        (
+            g.spec.z_m - g.spec.junction_radius_m,
+            g.spec.z_m + g.spec.junction_radius_m,
+        )
+    });
+    let centres = random_placement_avoiding(
         &shrunk,
         [bx.length_m, bx.width_m, bx.height_m],
+        avoid,
         20_000,
         &mut rng,
     )
@@ -211,20 +253,58 @@ pub fn prepare(
         porosity: sp.porosity,
         templates,
         particles,
+        geogrid_positions_m: None,
     };
     for (p, c) in specimen.particles.iter_mut().zip(&centres) {
         p.position_m = (*c).into();
     }
     let mut packing = scene.ballast_material();
     packing.friction = sp.packing_friction;
+    // While the specimen is formed the grid lies flat and still (all its spheres fixed, as a
+    // grid laid on the lower layer and held by the clamps) and meets the ballast with the
+    // ballast's stiffness, so that the growing particles cannot squeeze through its soft
+    // contacts; the test releases it with its own material and bonds.
+    let grid_material = match scene.geogrid() {
+        Some(g) => {
+            let mut m = g.material()?.material;
+            let b = scene.ballast_material();
+            m.kn_n_m = m.kn_n_m.max(b.kn_n_m);
+            m.ks_n_m = m.ks_n_m.max(b.ks_n_m);
+            Some(m)
+        }
+        None => None,
+    };
     let bw = BoxWorld {
         ballast: packing,
         walls: scene.wall_material(),
         shear_box: bx,
         local_damping: 0.7,
         safety_factor: scene.test.safety_factor,
+        extra_materials: grid_material.into_iter().collect(),
     };
-    let (mut world, idx) = bw.build(specimen.body_defs(), bx.height_m)?;
+    let mut defs = specimen.body_defs();
+    let n_ballast = defs.len();
+    if let Some(g) = &grid {
+        defs.extend(g.body_defs(2).into_iter().map(|mut d| {
+            d.fixed = true;
+            d
+        }));
+    }
+    let (mut world, idx) = bw.build(defs, bx.height_m)?;
+    let n_ballast_spheres = match n_ballast {
+        0 => 0,
+        n => {
+            let (first, count) = world.bodies.spheres[n - 1];
+            (first + count) as usize
+        }
+    };
+    if grid.is_some() {
+        // Fixed bodies are not integrated: the step is that of the ballast.
+        world.critical_dt_s = critical_step_of_free_bodies(&world);
+        world
+            .set_time_step(TimeStep::SafetyFactor(scene.test.safety_factor))
+            .map_err(|e| format!("geogrid: {e}"))?;
+    }
     progress(
         &format!(
             "{} particles, {} spheres, dt {:.2e} s",
@@ -235,8 +315,8 @@ pub fn prepare(
         0.0,
     );
     let growth = Growth {
-        radius: world.spheres.radius.clone(),
-        offset: world.spheres.offset.clone(),
+        radius: world.spheres.radius[..n_ballast_spheres].to_vec(),
+        offset: world.spheres.offset[..n_ballast_spheres].to_vec(),
         start: shrink,
     };
     let dt = world.dt_s;
@@ -319,6 +399,9 @@ pub fn prepare(
     }
     let plate = idx.plate_z_m(&world);
     specimen = specimen_from_world(&world, &specimen, plate);
+    if let Some(g) = &grid {
+        specimen.geogrid_positions_m = Some(g.positions_in_world(&world, n_ballast));
+    }
     if (specimen.porosity - sp.porosity).abs() > 0.01 && warning.is_none() {
         warning = Some(format!(
             "specimen.porosity {} is not a packing in equilibrium with these particles: the grown specimen came to rest at porosity {:.3} (specimen.packing_friction {} and specimen.precompaction_stress_pa {} set how dense it gets)",
@@ -357,6 +440,27 @@ fn relax(
         }
     }
     Ok(false)
+}
+
+/// Critical time step over the bodies that move (fixed ones are not integrated), s.
+fn critical_step_of_free_bodies(world: &World) -> f64 {
+    let mut used = vec![false; world.materials.len()];
+    for &m in &world.bodies.material {
+        used[m as usize] = true;
+    }
+    for w in &world.walls {
+        used[w.material as usize] = true;
+    }
+    let kmax: Vec<(f64, f64)> = (0..world.materials.len())
+        .map(|m| largest_pair_stiffness(&world.materials, &used, m))
+        .collect();
+    (0..world.bodies.len())
+        .filter(|&b| !world.bodies.fixed[b])
+        .map(|b| {
+            let (k, zeta) = kmax[world.bodies.material[b] as usize];
+            body_critical_time_step(&world.bodies, &world.spheres, b, k, 0.0, zeta)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Highest point of any particle (centre + bounding radius of its spheres), m.

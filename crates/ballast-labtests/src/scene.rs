@@ -1,6 +1,14 @@
 //! The direct shear scene (TOML). Unknown fields are errors; every error names the field.
 //!
-//! See `fixtures/scenes/direct_shear_fresh.toml` for every field with its meaning.
+//! See `fixtures/scenes/direct_shear_fresh.toml` for every field with its meaning, and
+//! `direct_shear_fouled.toml`, `direct_shear_geogrid.toml` for the optional `[fouling]` and
+//! `[geogrid]` sections.
+
+mod fouling;
+mod geogrid;
+
+pub use fouling::{FinesMaterialSection, FinesSetup, FoulingSection, FOULING_MODELS};
+pub use geogrid::GeogridSection;
 
 use std::path::{Path, PathBuf};
 
@@ -119,6 +127,12 @@ pub struct DirectShearScene {
     pub walls: MaterialSection,
     /// Shear stage.
     pub test: TestSection,
+    /// Fouling (fines in the voids or reduced ballast friction); none: fresh ballast.
+    #[serde(default)]
+    pub fouling: Option<FoulingSection>,
+    /// A geogrid at the shear plane.
+    #[serde(default)]
+    pub geogrid: Option<GeogridSection>,
     /// Directory that relative paths are taken from (not in the file).
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -232,7 +246,60 @@ impl DirectShearScene {
                 t.plate_mass_kg
             ));
         }
+        if let Some(f) = &self.fouling {
+            f.validate()?;
+        }
+        if let Some(g) = self.geogrid() {
+            g.validate(self.shear_box.length_m, self.shear_box.width_m)?;
+        }
         Ok(())
+    }
+
+    /// The fouling model, when the scene has a `[fouling]` section.
+    pub fn fouling_model(&self) -> Result<Option<crate::FoulingModel>, String> {
+        self.fouling.as_ref().map(|f| f.model()).transpose()
+    }
+
+    /// The fines to place, when the fouling model is `fines`.
+    pub fn fines(&self) -> Result<Option<FinesSetup>, String> {
+        match &self.fouling {
+            Some(f) => f.fines(),
+            None => Ok(None),
+        }
+    }
+
+    /// The ballast friction of the test: the scene's, lowered by VCI with the
+    /// `reduced-friction` fouling model (seed 001 Table 2).
+    pub fn test_ballast_friction(&self) -> Result<f64, String> {
+        let fresh = self.ballast.friction;
+        match self.fouling_model()? {
+            Some(m) => m
+                .ballast_friction(fresh)
+                .map_err(|e| format!("fouling: {e}")),
+            None => Ok(fresh),
+        }
+    }
+
+    /// The `[geogrid]` section when the grid is enabled.
+    pub fn geogrid(&self) -> Option<&GeogridSection> {
+        self.geogrid.as_ref().filter(|g| g.enabled)
+    }
+
+    /// The geogrid of the scene, when enabled. It lies on the shear plane z = H/2 on the side
+    /// of the half that holds it: centres at H/2 + r_junction when clamped to the upper half,
+    /// H/2 − r_junction when clamped to the lower half, so the moving walls of the other half
+    /// slide past the clamped ends without meeting them.
+    pub fn geogrid_spec(&self) -> Result<Option<crate::geogrid::GeogridSpec>, String> {
+        let Some(g) = self.geogrid() else {
+            return Ok(None);
+        };
+        let b = &self.shear_box;
+        let mut spec = g.spec(b.length_m, b.width_m, 0.5 * b.height_m)?;
+        spec.z_m += match spec.clamped_to {
+            crate::geogrid::ClampedTo::UpperHalf => spec.junction_radius_m,
+            crate::geogrid::ClampedTo::LowerHalf => -spec.junction_radius_m,
+        };
+        Ok(Some(spec))
     }
 
     /// The box geometry.

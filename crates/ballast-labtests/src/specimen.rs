@@ -42,6 +42,10 @@ pub struct Specimen {
     pub templates: Vec<ClumpTemplate>,
     /// The particles.
     pub particles: Vec<SpecimenParticle>,
+    /// Positions of the geogrid's spheres when the specimen was prepared around one (in the
+    /// order of [`crate::geogrid::Geogrid::spheres`]), m.
+    #[serde(default)]
+    pub geogrid_positions_m: Option<Vec<[f64; 3]>>,
 }
 
 impl Specimen {
@@ -116,6 +120,8 @@ pub struct BoxWorld {
     pub local_damping: f64,
     /// Fraction of the critical step.
     pub safety_factor: f64,
+    /// Materials after the ballast and the walls (fines, geogrid), indices 2, 3, ….
+    pub extra_materials: Vec<Material>,
 }
 
 impl BoxWorld {
@@ -128,8 +134,10 @@ impl BoxWorld {
         let (walls, idx) = self.shear_box.walls(1, 0, plate_z_m);
         let l = &self.shear_box;
         let m = 0.5 * l.length_m;
+        let mut materials = vec![self.ballast.clone(), self.walls.clone()];
+        materials.extend(self.extra_materials.iter().cloned());
         let b = WorldBuilder {
-            materials: vec![self.ballast.clone(), self.walls.clone()],
+            materials,
             bodies,
             walls,
             gravity_m_s2: Vec3::new(0.0, 0.0, -9.81),

@@ -59,6 +59,7 @@ fn finish(
         porosity: 0.0,
         templates,
         particles,
+        geogrid_positions_m: None,
     };
     sp.porosity = 1.0 - sp.solid_volume_m3() / (s[0] * s[1] * s[2]);
     sp

@@ -67,6 +67,23 @@ pub struct Summary {
     pub shear_velocity_m_s: f64,
     /// Whether the run reached its shear displacement (false when stopped).
     pub complete: bool,
+    /// Fouling model (`fines-coal`, `fines-clay`, `reduced-friction`), when fouled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fouling: Option<String>,
+    /// Fines placed in the voids.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines: Option<usize>,
+    /// VCI of the fines placed, or the VCI the reduced friction stands for, %.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vci_percent: Option<f64>,
+    /// Ballast–ballast friction of the test.
+    pub ballast_friction: f64,
+    /// Geogrid bonds broken during the test.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub broken_bonds: Option<u64>,
+    /// Largest strain of the geogrid in the shear direction (x-ribs) at the end, %.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub geogrid_max_strain_percent: Option<f64>,
 }
 
 /// Peak and max dilation of a curve: (τ_peak kPa, strain at peak %, ratio, max εv %).

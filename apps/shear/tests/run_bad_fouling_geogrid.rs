@@ -1,0 +1,143 @@
+//! Bad `[fouling]` and `[geogrid]` fields, and bad `--fouling` / `--vci`, are refused before
+//! anything runs, with errors that name them.
+
+mod common;
+
+/// A change to the scene text.
+type Edit = Box<dyn Fn(String) -> String>;
+
+/// Run the scene text (with `edit` applied) and return the error.
+fn error_of(
+    name: &str,
+    scene_file: &str,
+    edit: &dyn Fn(String) -> String,
+    extra: &[&str],
+) -> String {
+    let (dir, scene) = common::small_of(
+        &format!("bad_{}_{name}", scene_file.replace('.', "_")),
+        scene_file,
+    );
+    let text = edit(std::fs::read_to_string(&scene).unwrap());
+    std::fs::write(&scene, text).unwrap();
+    let mut args = vec!["run", scene.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let out = dir.join("out");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let (ok, _, stderr) = common::shear(&args);
+    assert!(!ok, "{name}: accepted");
+    assert!(
+        !out.join("specimen.json").exists(),
+        "{name}: ran before refusing"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    stderr
+}
+
+#[test]
+fn bad_fouling_fields_are_named() {
+    let f = "direct_shear_fouled.toml";
+    let cases: Vec<(&str, Edit, Vec<&str>, &str)> = vec![
+        (
+            "model",
+            Box::new(|t| t.replace("model = \"fines\"", "model = \"dust\"")),
+            vec![],
+            "fouling.model",
+        ),
+        (
+            "vci",
+            Box::new(|t| t.replace("vci_percent = 40.0", "vci_percent = 120.0")),
+            vec![],
+            "fouling.vci_percent",
+        ),
+        (
+            "preset",
+            Box::new(|t| t.replace("preset = \"coal\"", "preset = \"sand\"")),
+            vec![],
+            "fouling.preset",
+        ),
+        (
+            "unknown",
+            Box::new(|t| t.replace("seed = 1  ", "colour = 1\nseed = 1  ")),
+            vec![],
+            "colour",
+        ),
+        (
+            "clay_kn",
+            Box::new(|t| t.replace("[fouling.clay]\nkn_n_m = 1.27e4\n", "[fouling.clay]\n")),
+            vec!["--fouling", "clay"],
+            "fouling.clay.kn_n_m",
+        ),
+        (
+            "coal_radius",
+            Box::new(|t| t.replace("void_ratio = 0.707", "radius_m = -0.001")),
+            vec![],
+            "fouling.coal.radius_m",
+        ),
+        (
+            "cli_fouling",
+            Box::new(|t| t),
+            vec!["--fouling", "mud"],
+            "--fouling",
+        ),
+        ("cli_vci", Box::new(|t| t), vec!["--vci", "150"], "--vci"),
+    ];
+    for (name, edit, extra, field) in cases {
+        let e = error_of(name, f, &*edit, &extra);
+        assert!(
+            e.contains(field),
+            "{name}: error does not name {field}: {e}"
+        );
+    }
+    // --vci without any fouling on a scene without [fouling] says what is missing.
+    let e = error_of(
+        "fresh_vci",
+        "direct_shear_fresh.toml",
+        &|t| t,
+        &["--vci", "40"],
+    );
+    assert!(e.contains("--fouling"), "{e}");
+}
+
+#[test]
+fn bad_geogrid_fields_are_named() {
+    let g = "direct_shear_geogrid.toml";
+    let cases: Vec<(&str, Edit, &str)> = vec![
+        (
+            "clamp",
+            Box::new(|t| t.replace("clamped_to = \"upper\"", "clamped_to = \"middle\"")),
+            "geogrid.clamped_to",
+        ),
+        (
+            "aperture",
+            Box::new(|t| t.replace("enabled = true", "enabled = true\naperture_m = -0.04")),
+            "geogrid.aperture_m",
+        ),
+        (
+            "bond",
+            Box::new(|t| {
+                t.replace(
+                    "enabled = true",
+                    "enabled = true\nbond_normal_strength_pa = 0.0",
+                )
+            }),
+            "geogrid.bond_normal_strength_pa",
+        ),
+        (
+            "unknown",
+            Box::new(|t| t.replace("enabled = true", "enabled = true\nspacing_m = 0.04")),
+            "spacing_m",
+        ),
+        (
+            "too_small",
+            Box::new(|t| t.replace("enabled = true", "enabled = true\naperture_m = 0.2")),
+            "geogrid",
+        ),
+    ];
+    for (name, edit, field) in cases {
+        let e = error_of(name, g, &*edit, &[]);
+        assert!(
+            e.contains(field),
+            "{name}: error does not name {field}: {e}"
+        );
+    }
+}

@@ -1,0 +1,242 @@
+//! What a fouled or reinforced specimen adds to the ballast in the shear box: fines in the
+//! voids and a geogrid at the shear plane, as bodies of the test's world.
+//!
+//! - **Fines** ([`SceneFines`]): placed in the voids of the prepared specimen (or of one
+//!   loaded with `--specimen`) by [`crate::place_fines`] up to the scene's VCI, then added to
+//!   the world as spheres of their own material (the kernel combines ballast–fine pairs in
+//!   series). Placed smaller than full size (`placement_radius_factor` < 1), they are built
+//!   with their full mass and inertia and grown to full radius in the box with the plate held
+//!   ([`FinesInWorld::grow`]); consolidation under the servo then lets them settle.
+//! - **Geogrid** ([`GridInWorld`]): rebuilt from the scene at the positions the preparation
+//!   left it, bonded there, its clamped spheres fixed and moved with the half that holds them.
+
+use ballast_core::{BodyKind, Vec3};
+use ballast_solver::{BodyDef, World};
+use serde::{Deserialize, Serialize};
+
+use crate::fines::{place_fines, FinesError, FinesPlacement};
+use crate::geogrid::{ClampedTo, Geogrid, GeogridMaterial};
+use crate::scene::{DirectShearScene, FinesSetup};
+use crate::specimen::{Specimen, SpecimenParticle};
+
+/// Fines placed for a scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneFines {
+    /// Material and placement options from `[fouling]`.
+    pub setup: FinesSetup,
+    /// The fines placed.
+    pub placement: FinesPlacement,
+}
+
+impl SceneFines {
+    /// Place the fines of `scene` (none unless `[fouling] model = "fines"`) in the voids of
+    /// `specimen`; a geogrid the specimen holds counts as an obstacle. When the voids jam
+    /// before the target, the error names the largest VCI reached.
+    pub fn place(scene: &DirectShearScene, specimen: &Specimen) -> Result<Option<Self>, String> {
+        let Some(setup) = scene.fines()? else {
+            return Ok(None);
+        };
+        let mut host = specimen.clone();
+        if let (Some(spec), Some(pos)) = (scene.geogrid_spec()?, &specimen.geogrid_positions_m) {
+            let g = Geogrid::generate(&spec).map_err(|e| e.to_string())?;
+            for (s, p) in g.spheres.iter().zip(pos) {
+                host.particles.push(SpecimenParticle {
+                    template: None,
+                    scale: s.radius_m,
+                    position_m: *p,
+                    orientation: [1.0, 0.0, 0.0, 0.0],
+                });
+            }
+        }
+        let placement =
+            place_fines(&host, setup.vci_percent, &setup.options).map_err(|e| match e {
+                FinesError::Input(m) => format!("fouling: {m}"),
+                e @ FinesError::Unreachable { .. } => format!("fouling.vci_percent (--vci): {e}"),
+            })?;
+        Ok(Some(Self { setup, placement }))
+    }
+
+    /// One body per fine at full radius (full mass and inertia), kind [`BodyKind::Fine`].
+    pub fn full_size_body_defs(&self, material: usize) -> Vec<BodyDef> {
+        let p = &self.placement;
+        p.centres_m
+            .iter()
+            .zip(&p.radii_m)
+            .map(|(c, &r)| {
+                let mut d = BodyDef::sphere(r, material, Vec3::from(*c));
+                d.kind = BodyKind::Fine;
+                d
+            })
+            .collect()
+    }
+}
+
+/// Fines in the world: bodies `first_body..first_body + count`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinesInWorld {
+    /// First body.
+    pub first_body: usize,
+    /// Number of fines.
+    pub count: usize,
+    /// Full radii still to be reached and the placement factor (none once grown).
+    growth: Option<(Vec<f64>, f64)>,
+}
+
+/// Stages and steps per stage of the growth of fines placed smaller.
+const FINES_GROWTH: (u64, u64) = (10, 200);
+
+impl FinesInWorld {
+    /// Fines `f` built as bodies from `first_body`; placed smaller than full size, their
+    /// spheres are shrunk to the placed radii now and grown by [`FinesInWorld::grow`].
+    pub fn new(world: &mut World, first_body: usize, f: &SceneFines) -> Self {
+        let p = &f.placement;
+        let factor = p.placement_radius_factor;
+        let mut growth = None;
+        if factor < 1.0 {
+            for (k, r) in p.radii_m.iter().enumerate() {
+                let s = world.bodies.spheres[first_body + k].0 as usize;
+                world.spheres.radius[s] = r * factor;
+            }
+            world.invalidate_contact_lists();
+            growth = Some((p.radii_m.clone(), factor));
+        }
+        Self {
+            first_body,
+            count: p.count,
+            growth,
+        }
+    }
+
+    /// Grow fines placed smaller to full size with the plate held (in stages, so the packing
+    /// relaxes between them); returns the steps taken (0 when there was nothing to grow).
+    pub fn grow(&mut self, world: &mut World) -> Result<u64, String> {
+        let Some((radii, factor)) = self.growth.take() else {
+            return Ok(0);
+        };
+        let (stages, per) = FINES_GROWTH;
+        let mut n = 0;
+        for k in 1..=stages {
+            let g = factor + (1.0 - factor) * k as f64 / stages as f64;
+            for (i, r) in radii.iter().enumerate() {
+                let s = world.bodies.spheres[self.first_body + i].0 as usize;
+                world.spheres.radius[s] = r * g;
+            }
+            world.invalidate_contact_lists();
+            for _ in 0..per {
+                world
+                    .step()
+                    .map_err(|e| format!("growing the fines: {e}"))?;
+                n += 1;
+            }
+        }
+        Ok(n)
+    }
+}
+
+/// The geogrid of a scene where the specimen's preparation left it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneGrid {
+    /// The grid as generated (its rest state).
+    pub grid: Geogrid,
+    /// Material and bond.
+    pub material: GeogridMaterial,
+    /// Positions of its spheres in the specimen, m.
+    pub positions_m: Vec<[f64; 3]>,
+}
+
+/// A geogrid in the world: bodies `first_body..first_body + count`, some clamped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridInWorld {
+    /// First body.
+    pub first_body: usize,
+    /// Number of grid spheres.
+    pub count: usize,
+    /// Bodies of the clamped spheres (fixed).
+    pub clamped_bodies: Vec<usize>,
+    /// The clamps move with the lower half (else they stay with the upper half).
+    pub clamped_to_lower: bool,
+}
+
+impl GridInWorld {
+    /// The scene's grid, its material and the positions the specimen's preparation left it at
+    /// (none when the scene has no grid). A specimen prepared without the grid (or with one the
+    /// scene lacks) is an error: the ballast was packed around the grid.
+    pub fn for_scene(
+        scene: &DirectShearScene,
+        specimen: &Specimen,
+    ) -> Result<Option<SceneGrid>, String> {
+        let spec = scene.geogrid_spec()?;
+        match (spec, &specimen.geogrid_positions_m) {
+            (None, None) => Ok(None),
+            (None, Some(_)) => Err(
+                "the specimen was prepared around a geogrid but the scene has no [geogrid] \
+                 (or geogrid.enabled = false); prepare the specimen again"
+                    .into(),
+            ),
+            (Some(_), None) => Err(
+                "[geogrid]: the specimen was prepared without a geogrid; prepare it with this \
+                 scene (leave out --specimen)"
+                    .into(),
+            ),
+            (Some(spec), Some(pos)) => {
+                let g = Geogrid::generate(&spec).map_err(|e| e.to_string())?;
+                if pos.len() != g.spheres.len() {
+                    return Err(format!(
+                        "[geogrid]: the specimen holds {} grid spheres, this scene's grid has {}; \
+                         prepare the specimen again",
+                        pos.len(),
+                        g.spheres.len()
+                    ));
+                }
+                let m = scene
+                    .geogrid()
+                    .map(|s| s.material())
+                    .transpose()?
+                    .unwrap_or_else(GeogridMaterial::seed_003);
+                Ok(Some(SceneGrid {
+                    grid: g,
+                    material: m,
+                    positions_m: pos.clone(),
+                }))
+            }
+        }
+    }
+
+    /// The grid `g` as bodies from `first_body`.
+    pub fn new(g: &Geogrid, first_body: usize) -> Self {
+        Self {
+            first_body,
+            count: g.spheres.len(),
+            clamped_bodies: g.clamped.iter().map(|k| first_body + k).collect(),
+            clamped_to_lower: g.spec.clamped_to == ClampedTo::LowerHalf,
+        }
+    }
+
+    /// Give the clamps the velocity of their half (the lower half moves at `vx_m_s`).
+    pub fn move_clamps(&self, world: &mut World, vx_m_s: f64) {
+        let v = if self.clamped_to_lower {
+            Vec3::new(vx_m_s, 0.0, 0.0)
+        } else {
+            Vec3::zeros()
+        };
+        for &b in &self.clamped_bodies {
+            world.bodies.vel[b] = v;
+        }
+    }
+
+    /// Force along x on the clamped spheres from the grid and the ballast at the last step, N
+    /// (what the clamps pass to the half that holds them).
+    pub fn clamp_force_x_n(&self, world: &World) -> f64 {
+        self.clamped_bodies
+            .iter()
+            .map(|&b| world.bodies.force[b].x)
+            .sum()
+    }
+
+    /// Current positions of the grid's spheres, m.
+    pub fn positions_m(&self, world: &World) -> Vec<[f64; 3]> {
+        (self.first_body..self.first_body + self.count)
+            .map(|b| world.bodies.pos[b].into())
+            .collect()
+    }
+}
