@@ -1,0 +1,114 @@
+//! The fouling models in the direct shear test's world: fines placed smaller grow to full
+//! size; reduced friction sets the ballast friction of seed 001 Table 2.
+
+use std::path::{Path, PathBuf};
+
+use ballast_core::BodyKind;
+use ballast_labtests::{DirectShearScene, DirectShearTest, Specimen, SpecimenParticle};
+
+fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes")
+}
+
+/// The fouled scene in a 100 × 100 × 70 mm box, with `edit` applied.
+fn scene(edit: &dyn Fn(String) -> String) -> DirectShearScene {
+    let text = std::fs::read_to_string(scenes_dir().join("direct_shear_fouled.toml"))
+        .unwrap()
+        .replace("length_m = 0.3\n", "length_m = 0.1\n")
+        .replace("width_m = 0.3\n", "width_m = 0.1\n")
+        .replace("height_m = 0.2 ", "height_m = 0.07 ");
+    DirectShearScene::parse(&edit(text), scenes_dir()).unwrap()
+}
+
+/// 3 × 3 × 2 spheres of 12 mm radius resting in the box.
+fn specimen() -> Specimen {
+    let mut particles = Vec::new();
+    for i in 0..3 {
+        for j in 0..3 {
+            for k in 0..2 {
+                particles.push(SpecimenParticle {
+                    template: None,
+                    scale: 0.012,
+                    position_m: [
+                        0.018 + 0.032 * i as f64,
+                        0.018 + 0.032 * j as f64,
+                        0.012 + 0.026 * k as f64,
+                    ],
+                    orientation: [1.0, 0.0, 0.0, 0.0],
+                });
+            }
+        }
+    }
+    let mut s = Specimen {
+        length_m: 0.1,
+        width_m: 0.1,
+        height_m: 0.07,
+        plate_z_m: 0.064,
+        porosity: 0.0,
+        templates: Vec::new(),
+        particles,
+        geogrid_positions_m: None,
+    };
+    s.porosity = 1.0 - s.solid_volume_m3() / (0.1 * 0.1 * 0.064);
+    s
+}
+
+#[test]
+fn fines_placed_smaller_grow_to_full_size_before_consolidation() {
+    let sc = scene(&|t| t.replace("vci_percent = 40.0", "vci_percent = 20.0"));
+    let sp = specimen();
+    let mut test = DirectShearTest::new(&sc, &sp).unwrap();
+    let f = test.fines.clone().expect("no fines in a fines scene");
+    assert!(f.count > 1000, "{} fines", f.count);
+    assert_eq!(f.first_body, sp.particles.len());
+    let w = &test.world;
+    let radius =
+        |w: &ballast_solver::World, b: usize| w.spheres.radius[w.bodies.spheres[b].0 as usize];
+    for b in f.first_body..f.first_body + f.count {
+        assert_eq!(w.bodies.kind[b], BodyKind::Fine);
+        assert!(
+            (radius(w, b) - 0.9 * 1.5e-3).abs() < 1e-15,
+            "placed at 0.9 r"
+        );
+    }
+    // Coal fines: their own material (index 2), the ballast keeps μ 0.8, and the time step is
+    // still the ballast's (the fines' critical step is 4e-5 s).
+    let m = &w.materials[w.bodies.material[f.first_body] as usize];
+    assert_eq!(
+        (m.kn_n_m, m.friction, m.density_kg_m3),
+        (1.27e4, 0.2, 1280.0)
+    );
+    assert_eq!(w.materials[0].friction, 0.8);
+    let pair = w.pair_parameters(0, w.bodies.material[f.first_body] as usize);
+    assert!((pair.kn_n_m - 1.27e4 * 0.52e8 / (1.27e4 + 0.52e8)).abs() < 1e-6);
+    let steps = test.consolidate(0).unwrap();
+    assert_eq!(steps, 2000, "growth stages");
+    let w = &test.world;
+    for b in f.first_body..f.first_body + f.count {
+        assert!(
+            (radius(w, b) - 1.5e-3).abs() < 1e-15,
+            "not grown to full size"
+        );
+    }
+}
+
+#[test]
+fn reduced_friction_sets_the_table_value_in_the_world() {
+    for (vci, mu) in [(20.0, 0.72), (40.0, 0.65), (70.0, 0.58)] {
+        let sc = scene(&|t| {
+            t.replace("model = \"fines\"", "model = \"reduced-friction\"")
+                .replace("vci_percent = 40.0", &format!("vci_percent = {vci:.1}"))
+        });
+        let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+        assert!(test.fines.is_none());
+        assert_eq!(
+            test.world.bodies.len(),
+            18,
+            "reduced friction adds no bodies"
+        );
+        assert!(
+            (test.world.materials[0].friction - mu).abs() < 1e-12,
+            "VCI {vci}"
+        );
+    }
+}
