@@ -85,14 +85,7 @@ impl ServoPlate {
         contacts: usize,
         dt_s: f64,
     ) -> f64 {
-        let g = servo_gain_bound(
-            self.alpha,
-            area_m2,
-            self.contact_stiffness_n_m,
-            contacts,
-            dt_s,
-        );
-        let p = g * (measured_stress_pa - self.target_stress_pa);
+        let p = self.proportional_m_s(measured_stress_pa, area_m2, contacts, dt_s);
         if contacts > 0 {
             let beta = self.integral_fraction / self.alpha.max(1e-12);
             self.integral_m_s =

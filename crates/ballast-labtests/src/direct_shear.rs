@@ -289,7 +289,9 @@ impl DirectShearTest {
             } else {
                 calm = 0;
             }
+            // The ratio sweeps every contact: checked every 50 steps, not in each.
             if calm >= 1000
+                && n.is_multiple_of(50)
                 && self.world.unbalanced_force_ratio() < 0.01
                 && self.fines_mean_speed_m_s().is_none_or(|v| v < slow)
             {

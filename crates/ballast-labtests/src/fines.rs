@@ -349,11 +349,7 @@ impl BallastIndex {
         let mut worst = f64::NEG_INFINITY;
         for &i in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
             let (c, rb) = self.spheres[i as usize];
-            let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
-            let reach = rb + r;
-            let d2 = dx * dx + dy * dy + dz * dz;
-            if d2 < reach * reach {
-                let o = reach - d2.sqrt();
+            if let Some(o) = overlap_of(p, r, c, rb) {
                 if o > worst {
                     worst = o;
                     if o > stop {
@@ -364,6 +360,15 @@ impl BallastIndex {
         }
         worst
     }
+}
+
+/// Overlap R + r − d of spheres (p, r) and (c, rc) when they overlap.
+#[inline]
+fn overlap_of(p: [f64; 3], r: f64, c: [f64; 3], rc: f64) -> Option<f64> {
+    let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+    let reach = r + rc;
+    let d2 = dx * dx + dy * dy + dz * dz;
+    (d2 < reach * reach).then(|| reach - d2.sqrt())
 }
 
 const EMPTY: u32 = u32::MAX;
@@ -633,12 +638,7 @@ fn fines_overlap(
                 if id >= DEAD {
                     continue;
                 }
-                let q = centres[id as usize];
-                let (dx, dy, dz) = (p[0] - q[0], p[1] - q[1], p[2] - q[2]);
-                let reach = r + radii[id as usize];
-                let d2 = dx * dx + dy * dy + dz * dz;
-                if d2 < reach * reach {
-                    let o = reach - d2.sqrt();
+                if let Some(o) = overlap_of(p, r, centres[id as usize], radii[id as usize]) {
                     if o > worst {
                         worst = o;
                         if o > stop {
