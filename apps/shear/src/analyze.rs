@@ -2,20 +2,25 @@
 //!
 //! - `shear analyze STATE_OR_RUNDIR --out DIR`
 //! - `shear analyze envelope RUNDIR... --out DIR [--sigma-c-mpa 130]`
+//! - `shear analyze series RUNDIR... --out DIR [--state strain_10pct]`
 //!
 //! The work is done by `ballast-analysis`; this file only reads the arguments.
 
 use std::path::PathBuf;
 
-use ballast_analysis::{analyze_envelope, analyze_path, AnalyzeOptions};
+use ballast_analysis::{analyze_envelope, analyze_path, analyze_series, AnalyzeOptions};
 use clap::Args;
 
 /// Arguments of `shear analyze`.
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// A state directory (bodies.csv + contacts.csv) or a run directory (states/<label>/ +
-    /// curve.csv); or the word `envelope` followed by run directories.
-    #[arg(required = true, num_args = 1.., value_name = "STATE_OR_RUNDIR | envelope RUNDIR...")]
+    /// curve.csv); or the word `envelope` or `series` followed by run directories.
+    #[arg(
+        required = true,
+        num_args = 1..,
+        value_name = "STATE_OR_RUNDIR | envelope RUNDIR... | series RUNDIR..."
+    )]
     pub inputs: Vec<PathBuf>,
     /// Output directory.
     #[arg(long)]
@@ -47,6 +52,9 @@ pub struct AnalyzeArgs {
     /// Write no pictures.
     #[arg(long)]
     pub no_pictures: bool,
+    /// For `series`: the state whose contacts are compared (a `states/` label of each run).
+    #[arg(long, default_value = "strain_10pct")]
+    pub state: String,
     /// Uniaxial compressive strength of the parent rock σc for the envelope, MPa.
     #[arg(long, default_value_t = 130.0)]
     pub sigma_c_mpa: f64,
@@ -94,10 +102,27 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
             env.points.len()
         );
         written
+    } else if args.inputs[0].as_os_str() == "series" && !args.inputs[0].exists() {
+        let (series, written) = analyze_series(&args.inputs[1..], &args.out, &args.state, &opts)
+            .map_err(|e| e.to_string())?;
+        for r in &series {
+            println!(
+                "{:<24} {:<17} VCI {:>5.1} %  σn {:>5.1} kPa  τp {:>6.1} kPa  dilation {:>5.2} %  contacts {:>6}  max force {:>7.1} N",
+                r.run,
+                r.fouling,
+                r.vci_percent,
+                r.normal_stress_kpa,
+                r.peak_shear_stress_kpa,
+                r.max_dilation_percent,
+                r.contacts,
+                r.max_contact_force_n
+            );
+        }
+        written
     } else {
         if args.inputs.len() > 1 {
             return Err(format!(
-                "shear analyze takes one state or run directory (got {}); use `shear analyze envelope RUNDIR...` for several runs",
+                "shear analyze takes one state or run directory (got {}); use `shear analyze envelope RUNDIR...` or `shear analyze series RUNDIR...` for several runs",
                 args.inputs.len()
             ));
         }

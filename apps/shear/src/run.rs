@@ -50,7 +50,7 @@ pub struct RunArgs {
     /// Shear velocity of the lower half, m/s (overrides test.shear_velocity_m_s).
     #[arg(long)]
     pub shear_velocity: Option<f64>,
-    /// Smaller specimen with the same physics: half-size box and gradation (about a minute).
+    /// Smaller specimen with the same physics and gradation: half-size box, half the shear.
     #[arg(long)]
     pub quick: bool,
     /// Shear a prepared specimen (a `specimen.json` of an earlier run) instead of preparing one.
@@ -69,6 +69,13 @@ pub struct RunArgs {
     /// Void Contaminant Index of the fouling, % (overrides fouling.vci_percent).
     #[arg(long)]
     pub vci: Option<f64>,
+    /// With fines: also lower the ballast friction by VCI (seed 001's proposed method, the
+    /// fines coating the rock; overrides fouling.coating).
+    #[arg(long)]
+    pub coating: bool,
+    /// Run a geogrid scene without its grid (the unreinforced reference of the same scene).
+    #[arg(long)]
+    pub no_geogrid: bool,
     #[command(flatten)]
     pub recording: Recording,
 }
@@ -88,7 +95,7 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
         b.length_m *= 0.5;
         b.width_m *= 0.5;
         b.height_m *= 0.5;
-        scene.specimen.size_scale *= 0.5;
+        // The gradation is kept, as in the built-in quick scene: an eighth of the particles.
         scene.test.shear_displacement_m *= 0.5;
         scene.test.output_every_m *= 0.5;
     }
@@ -102,7 +109,12 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     if args.spheres {
         scene.specimen.shape = Shape::Spheres;
     }
-    fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci)?;
+    fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci, args.coating)?;
+    if args.no_geogrid {
+        if let Some(g) = scene.geogrid.as_mut() {
+            g.enabled = false;
+        }
+    }
     scene.validate()?;
     Ok(scene)
 }
@@ -273,6 +285,12 @@ fn shear(
         scene.test.safety_factor,
         test.world.critical_dt_s
     );
+    if let Some((n, speed, dt)) = test.settle_fines(0.4)? {
+        eprintln!(
+            "fines settled with the ballast held in {n} steps of {dt:.2e} s: mean speed {speed:.1e} m/s, {:.0} % below the shear plane",
+            100.0 * test.fines_below_shear_plane().unwrap_or(0.0)
+        );
+    }
     let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
     let steps = test.consolidate(consolidation_max)?;
     eprintln!(
@@ -283,9 +301,10 @@ fn shear(
     );
     if let Some((touching, speed)) = test.fines_state() {
         eprintln!(
-            "fines at the start of shearing: {:.0} % touching a particle, a wall or a fine, mean speed {:.1e} m/s",
+            "fines at the start of shearing: {:.0} % touching a particle, a wall or a fine, mean speed {:.1e} m/s, {:.0} % below the shear plane",
             100.0 * touching,
-            speed
+            speed,
+            100.0 * test.fines_below_shear_plane().unwrap_or(0.0)
         );
     }
     let total = test.steps_for(scene.test.shear_displacement_m);
@@ -357,13 +376,22 @@ fn shear_loop(
     let every = scene.test.output_every_m;
     let target_kpa = scene.test.normal_stress_pa * 1e-3;
     let mut complete = true;
+    let mut failure = None;
     while pr.k < total {
         if stop.requested() {
             complete = false;
             break;
         }
         let k = pr.k;
-        let s = test.step(true)?;
+        let s = match test.step(true) {
+            Ok(s) => s,
+            Err(e) => {
+                // Keep what the run reached: curve, end state and a summary that says why.
+                complete = false;
+                failure = Some(e);
+                break;
+            }
+        };
         pr.k += 1;
         pr.steps += 1;
         pr.acc.0 += s.shear_stress_pa;
@@ -456,6 +484,7 @@ fn shear_loop(
         shape: label.into(),
         shear_velocity_m_s: test.shear_velocity_m_s,
         complete,
+        error: failure.clone(),
         fouling: pr.fouling.as_ref().map(|f| f.model.clone()),
         fines: pr.fouling.as_ref().and_then(|f| f.fines),
         vci_percent: pr.fouling.as_ref().map(|f| f.vci_percent),
@@ -464,5 +493,11 @@ fn shear_loop(
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
     };
     write_summary(out, &summary)?;
+    if let Some(e) = failure {
+        return Err(format!(
+            "{e}; the curve, the end state and summary.json up to here are in {}",
+            out.display()
+        ));
+    }
     Ok(summary)
 }

@@ -80,6 +80,23 @@ fn bad_fouling_fields_are_named() {
             "--fouling",
         ),
         ("cli_vci", Box::new(|t| t), vec!["--vci", "150"], "--vci"),
+        (
+            "cli_coating",
+            Box::new(|t| t),
+            vec!["--fouling", "reduced-friction", "--coating"],
+            "--coating",
+        ),
+        (
+            "coating_type",
+            Box::new(|t| {
+                t.replace(
+                    "seed = 1                            # placement",
+                    "coating = \"yes\"\nseed = 1 # placement",
+                )
+            }),
+            vec![],
+            "coating",
+        ),
     ];
     for (name, edit, extra, field) in cases {
         let e = error_of(name, f, &*edit, &extra);

@@ -32,7 +32,8 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
     );
     assert!(fines > 1000, "{fines} fines");
     assert!(
-        stderr.contains("fines at the start of shearing"),
+        stderr.contains("fines at the start of shearing")
+            && stderr.contains("fines settled with the ballast held"),
         "{stderr}"
     );
     assert_eq!(s["ballast_friction"].as_f64().unwrap(), 0.8, "fines keep μ");
@@ -54,10 +55,22 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         fine_z.iter().all(|&z| z > 0.0 && z < 0.07),
         "a fine left the box"
     );
-    // The same specimen cannot take a VCI of 100 %: the error names the largest reachable.
+    // Placed at full size (random sequential addition jams near VCI 40 % in these voids) the
+    // same specimen cannot take a VCI of 100 %: the error names the largest reachable.
+    let text = std::fs::read_to_string(&scene).unwrap();
+    assert!(text.contains("placement_radius_factor = 0.75"));
+    let full_size = dir.join("full_size.toml");
+    std::fs::write(
+        &full_size,
+        text.replace(
+            "placement_radius_factor = 0.75",
+            "placement_radius_factor = 1.0",
+        ),
+    )
+    .unwrap();
     let (ok, _, stderr) = common::shear(&[
         "run",
-        scene.to_str().unwrap(),
+        full_size.to_str().unwrap(),
         "--fouling",
         "coal",
         "--vci",

@@ -11,7 +11,9 @@
 //! - [`rotation_stats`], [`vertical_section`], [`shear_band`]: kinematics between two states;
 //! - [`analyze_curve`] → [`CurveAnalysis`] (peak, residual, dilatancy, stress–dilatancy fit);
 //!   [`fit_envelope`] → [`StrengthEnvelope`] (τp/σc = a(σn/σc)^b);
-//! - [`analyze_path`] and [`analyze_envelope`]: what `shear analyze` writes (JSON, CSV, SVG, PNG).
+//! - [`read_series`] / [`group_series`]: runs that differ in VCI (or σn, or a grid) side by side;
+//! - [`analyze_path`], [`analyze_envelope`] and [`analyze_series`]: what `shear analyze` writes
+//!   (JSON, CSV, SVG, PNG).
 //!
 //! Lower-level pieces (fits, tensors, histograms, pictures) are public in their modules.
 
@@ -26,6 +28,7 @@ pub mod plots;
 pub mod polar;
 pub mod report;
 pub mod rothenburg_bathurst;
+pub mod series;
 pub mod state;
 pub mod stress;
 pub mod tensors;
@@ -34,5 +37,6 @@ pub use curves::{analyze_curve, CurveAnalysis, CurveOptions};
 pub use envelope::{fit_envelope, StrengthEnvelope, DEFAULT_SIGMA_C_PA};
 pub use kinematics::{rotation_stats, shear_band, vertical_section, RotationStats, ShearBand};
 pub use micromechanics::{micromechanics, Micromechanics, MicromechanicsOptions};
-pub use report::{analyze_envelope, analyze_path, AnalyzeOptions};
+pub use report::{analyze_envelope, analyze_path, analyze_series, AnalyzeOptions};
+pub use series::{group_series, read_series, SeriesGroup, SeriesRun};
 pub use state::{read_state, State};

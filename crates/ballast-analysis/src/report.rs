@@ -12,6 +12,7 @@ use crate::envelope::{fit_envelope, EnvelopePoint, StrengthEnvelope, DEFAULT_SIG
 use crate::kinematics::{rotation_stats, shear_band, vertical_section, RotationStats, ShearBand};
 use crate::micromechanics::{micromechanics, Micromechanics, MicromechanicsOptions};
 use crate::plots::{self, Figure};
+use crate::series::{group_series, read_series, SeriesRun};
 use crate::state::{is_state_dir, order_states, read_state, run_state_dirs, State};
 
 /// Choices of `shear analyze`.
@@ -415,4 +416,58 @@ pub fn analyze_envelope(
         &mut written,
     )?;
     Ok((env, written))
+}
+
+/// Compare runs (`shear analyze series RUNDIR...`): `series.json`, `series.csv` and
+/// `series.svg`/`.png` (peak shear stress and largest contact force against VCI, a line per
+/// fouling model and normal stress), the contact network read at state `label`.
+pub fn analyze_series(
+    runs: &[PathBuf],
+    out: &Path,
+    label: &str,
+    opts: &AnalyzeOptions,
+) -> Result<(Vec<SeriesRun>, Vec<PathBuf>), DataError> {
+    if runs.is_empty() {
+        return Err(DataError::new("a series needs at least one run directory"));
+    }
+    let series = read_series(runs, label)?;
+    let groups = group_series(&series);
+    let mut written = Vec::new();
+    create_dir(out)?;
+    write_json(&out.join("series.json"), &series, &mut written)?;
+    write_csv(
+        &out.join("series.csv"),
+        "run,fouling,vci_percent,normal_stress_kpa,peak_shear_stress_kpa,peak_stress_ratio,max_dilation_percent,geogrid,broken_bonds,contacts,ballast_contacts,ballast_coordination_number,mean_contact_force_n,max_contact_force_n",
+        series.iter().map(|r| {
+            format!(
+                "{},{},{:.3},{:.3},{:.3},{:.4},{:.3},{},{},{},{},{},{:.4},{:.3}",
+                r.run,
+                r.fouling,
+                r.vci_percent,
+                r.normal_stress_kpa,
+                r.peak_shear_stress_kpa,
+                r.peak_stress_ratio,
+                r.max_dilation_percent,
+                r.geogrid,
+                r.broken_bonds.map_or(String::new(), |b| b.to_string()),
+                r.contacts,
+                r.ballast_contacts,
+                r.ballast_coordination_number
+                    .map_or(String::new(), |c| format!("{c:.4}")),
+                r.mean_contact_force_n,
+                r.max_contact_force_n
+            )
+        }),
+        &mut written,
+    )?;
+    picture(
+        &plots::SeriesFigure {
+            runs: &series,
+            groups: &groups,
+        },
+        &out.join("series"),
+        opts,
+        &mut written,
+    )?;
+    Ok((series, written))
 }

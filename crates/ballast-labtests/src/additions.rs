@@ -11,6 +11,7 @@
 //!   left it, bonded there, its clamped spheres fixed and moved with the half that holds them.
 
 use ballast_core::{BodyKind, Vec3};
+use ballast_solver::timestep::TimeStep;
 use ballast_solver::{BodyDef, World};
 use serde::{Deserialize, Serialize};
 
@@ -130,6 +131,67 @@ impl FinesInWorld {
             }
         }
         Ok(n)
+    }
+
+    /// Let the fines settle into the voids with everything else held still: the ballast (and
+    /// a grid) fixed, the step that of the fines alone (`safety_factor` of their critical
+    /// step, about 40 times the ballast's for coal), grown first when placed smaller, then
+    /// cycled until their mean speed is below `rest_speed_m_s` (checked every 100 steps, at
+    /// most `max_steps`). Placed in the middle of a void a fine falls at 0.3 g under local
+    /// damping 0.7: at the ballast's step this takes longer than the whole shear stage.
+    /// Returns the steps taken, the mean speed reached and the step used; the world's step,
+    /// critical step and fixed bodies are restored.
+    pub fn settle(
+        &mut self,
+        world: &mut World,
+        safety_factor: f64,
+        max_time_s: f64,
+        rest_speed_m_s: f64,
+    ) -> Result<(u64, f64, f64), String> {
+        let fines = self.first_body..self.first_body + self.count;
+        let was_fixed = world.bodies.fixed.clone();
+        for (k, f) in world.bodies.fixed.iter_mut().enumerate() {
+            *f |= !fines.contains(&k);
+        }
+        let (dt, critical) = (world.dt_s, world.critical_dt_s);
+        world.critical_dt_s = crate::prepare::critical_step_of_free_bodies(world);
+        let settled = world
+            .set_time_step(TimeStep::SafetyFactor(safety_factor))
+            .map_err(|e| format!("settling the fines: {e}"))
+            .and_then(|_| {
+                let mut n = self.grow(world)?;
+                let max_steps = n + ((max_time_s / world.dt_s) as u64).min(100_000);
+                let mut speed = self.mean_speed_m_s(world);
+                while n < max_steps {
+                    world
+                        .step()
+                        .map_err(|e| format!("settling the fines: {e}"))?;
+                    n += 1;
+                    if n.is_multiple_of(100) {
+                        speed = self.mean_speed_m_s(world);
+                        if speed < rest_speed_m_s {
+                            break;
+                        }
+                    }
+                }
+                Ok((n, speed, world.dt_s))
+            });
+        world.bodies.fixed = was_fixed;
+        world.critical_dt_s = critical;
+        world.dt_s = dt;
+        settled
+    }
+
+    /// Mean speed of the fines, m/s.
+    pub fn mean_speed_m_s(&self, world: &World) -> f64 {
+        let v = &world.bodies.vel[self.first_body..self.first_body + self.count];
+        v.iter().map(|v| v.norm()).sum::<f64>() / self.count.max(1) as f64
+    }
+
+    /// Fraction of the fines whose centre is below `z_m` (e.g. the shear plane).
+    pub fn fraction_below(&self, world: &World, z_m: f64) -> f64 {
+        let p = &world.bodies.pos[self.first_body..self.first_body + self.count];
+        p.iter().filter(|p| p.z < z_m).count() as f64 / self.count.max(1) as f64
     }
 }
 

@@ -164,6 +164,13 @@ impl DirectShearTest {
         };
         let (mut world, walls) = bw.build(defs, specimen.plate_z_m)?;
         let fines_in = fines_at.map(|(first, f)| FinesInWorld::new(&mut world, first, f));
+        if fines_in.is_some() {
+            // Soft fines (coal: kn 1.27e4 N/m) pinched between ballast particles: 19 N
+            // already presses one by its whole radius, and ballast contacts carry 10–1000 N.
+            // The linear law allows it; a run is stopped as unstable only once a fine is
+            // wholly inside another sphere.
+            world.max_overlap_fraction = world.max_overlap_fraction.max(2.0);
+        }
         let mut geogrid = None;
         if let (Some(sg), Some(first)) = (&grid, grid_at) {
             let (g, m) = (&sg.grid, &sg.material);
@@ -382,9 +389,29 @@ impl DirectShearTest {
 
     /// Mean speed of the fines, m/s (none without fines).
     pub fn fines_mean_speed_m_s(&self) -> Option<f64> {
-        let f = self.fines.as_ref()?;
-        let v = &self.world.bodies.vel[f.first_body..f.first_body + f.count];
-        Some(v.iter().map(|v| v.norm()).sum::<f64>() / f.count.max(1) as f64)
+        Some(self.fines.as_ref()?.mean_speed_m_s(&self.world))
+    }
+
+    /// Fraction of the fines below the shear plane (none without fines).
+    pub fn fines_below_shear_plane(&self) -> Option<f64> {
+        let plane = 0.5 * self.shear_box.height_m;
+        Some(self.fines.as_ref()?.fraction_below(&self.world, plane))
+    }
+
+    /// Let the fines settle with the ballast held ([`FinesInWorld::settle`]: at most
+    /// `max_time_s` of simulated time, until their mean speed is below 5 % of the shear
+    /// velocity: a few percolate down through the skeleton for much longer and finish in
+    /// the consolidation). Returns the steps taken, the mean speed reached and the step used, s; none
+    /// without fines.
+    pub fn settle_fines(&mut self, max_time_s: f64) -> Result<Option<(u64, f64, f64)>, String> {
+        let Some(f) = self.fines.as_mut() else {
+            return Ok(None);
+        };
+        let rest = 0.05 * self.shear_velocity_m_s;
+        let safety = self.world.dt_s / self.world.critical_dt_s;
+        let r = f.settle(&mut self.world, safety, max_time_s, rest)?;
+        self.update_slow();
+        Ok(Some(r))
     }
 
     /// Porosity of the ballast now, 1 − V_ballast/(L·B·plate height).

@@ -64,12 +64,17 @@ pub fn friction_ratio_for_vci(vci_percent: f64) -> Result<f64, FoulingError> {
 /// How a fouled specimen is modelled.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FoulingModel {
-    /// Fines of `preset` placed in the voids up to `vci_percent`; the ballast keeps its friction.
+    /// Fines of `preset` placed in the voids up to `vci_percent`; the ballast keeps its
+    /// friction, unless `coating`: then it is also lowered by VCI as with
+    /// [`FoulingModel::ReducedFriction`] — seed 001's proposed method, fines in the voids and
+    /// the fouled assembly's friction of its Table 2 (the fines coating the rock surfaces).
     Fines {
         /// Coal, clay or a user preset.
         preset: FinesPreset,
         /// Target VCI, %.
         vci_percent: f64,
+        /// Also lower the ballast friction by VCI.
+        coating: bool,
     },
     /// No fines; the ballast friction is lowered by VCI (seed 001 Table 2).
     ReducedFriction {
@@ -85,6 +90,7 @@ impl FoulingModel {
             FoulingModel::Fines {
                 preset,
                 vci_percent,
+                ..
             } => {
                 check_vci(*vci_percent)?;
                 let r = preset.grain_radius_m;
@@ -108,16 +114,21 @@ impl FoulingModel {
         }
     }
 
-    /// Name for outputs: `fines-<preset>` or `reduced-friction`.
+    /// Name for outputs: `fines-<preset>`, `fines-<preset>-coated` or `reduced-friction`.
     pub fn name(&self) -> String {
         match self {
-            FoulingModel::Fines { preset, .. } => format!("fines-{}", preset.name),
+            FoulingModel::Fines {
+                preset,
+                coating: false,
+                ..
+            } => format!("fines-{}", preset.name),
+            FoulingModel::Fines { preset, .. } => format!("fines-{}-coated", preset.name),
             FoulingModel::ReducedFriction { .. } => "reduced-friction".into(),
         }
     }
 
     /// The ballast–ballast friction to use, given the fresh ballast's: unchanged with fines;
-    /// fresh·μ(VCI)/0.8 with reduced friction (exactly seed 001's values for a fresh 0.8).
+    /// fresh·μ(VCI)/0.8 with reduced friction or coated fines (exactly seed 001's values for a fresh 0.8).
     pub fn ballast_friction(&self, fresh_friction: f64) -> Result<f64, FoulingError> {
         self.validate()?;
         if !(fresh_friction.is_finite() && fresh_friction >= 0.0) {
@@ -126,8 +137,9 @@ impl FoulingModel {
             )));
         }
         match self {
-            FoulingModel::Fines { .. } => Ok(fresh_friction),
-            FoulingModel::ReducedFriction { vci_percent } => {
+            FoulingModel::Fines { coating: false, .. } => Ok(fresh_friction),
+            FoulingModel::Fines { vci_percent, .. }
+            | FoulingModel::ReducedFriction { vci_percent } => {
                 Ok(fresh_friction * friction_ratio_for_vci(*vci_percent)?)
             }
         }
@@ -187,9 +199,22 @@ mod tests {
         let fines = FoulingModel::Fines {
             preset: COAL,
             vci_percent: 40.0,
+            coating: false,
+        };
+        let coated = FoulingModel::Fines {
+            preset: COAL,
+            vci_percent: 40.0,
+            coating: true,
         };
         let friction = FoulingModel::ReducedFriction { vci_percent: 40.0 };
         assert_eq!(fines.ballast_friction(0.8).unwrap(), 0.8);
+        // Coated fines: seed 001's method, the fines and the fouled assembly's friction.
+        assert_eq!(
+            coated.ballast_friction(0.8).unwrap(),
+            friction.ballast_friction(0.8).unwrap()
+        );
+        assert_eq!(coated.name(), "fines-coal-coated");
+        assert_eq!(coated.fines_preset().unwrap().name, "coal");
         assert!((friction.ballast_friction(0.8).unwrap() - 0.65).abs() < 1e-15);
         // A 0.85 ballast (seed 003) is lowered in the same proportion 0.65/0.8.
         assert!((friction.ballast_friction(0.85).unwrap() - 0.85 * 0.65 / 0.8).abs() < 1e-15);

@@ -402,9 +402,10 @@ pub fn prepare(
     if let Some(g) = &grid {
         specimen.geogrid_positions_m = Some(g.positions_in_world(&world, n_ballast));
     }
-    if (specimen.porosity - sp.porosity).abs() > 0.01 && warning.is_none() {
-        warning = Some(format!(
-            "specimen.porosity {} is not a packing in equilibrium with these particles: the grown specimen came to rest at porosity {:.3} (specimen.packing_friction {} and specimen.precompaction_stress_pa {} set how dense it gets)",
+    if (specimen.porosity - sp.porosity).abs() > 0.01 {
+        let first = warning.take().map(|w| w + "; ").unwrap_or_default();
+        warning = Some(first + &format!(
+            "specimen.porosity {} is not a packing in equilibrium with these particles: the grown specimen reached porosity {:.3} (specimen.packing_friction {} and specimen.precompaction_stress_pa {} set how dense it gets)",
             sp.porosity, specimen.porosity, sp.packing_friction, sp.precompaction_stress_pa
         ));
     }
@@ -443,7 +444,7 @@ fn relax(
 }
 
 /// Critical time step over the bodies that move (fixed ones are not integrated), s.
-fn critical_step_of_free_bodies(world: &World) -> f64 {
+pub(crate) fn critical_step_of_free_bodies(world: &World) -> f64 {
     let mut used = vec![false; world.materials.len()];
     for &m in &world.bodies.material {
         used[m as usize] = true;

@@ -67,8 +67,8 @@ fn fines_placed_smaller_grow_to_full_size_before_consolidation() {
     for b in f.first_body..f.first_body + f.count {
         assert_eq!(w.bodies.kind[b], BodyKind::Fine);
         assert!(
-            (radius(w, b) - 0.9 * 1.5e-3).abs() < 1e-15,
-            "placed at 0.9 r"
+            (radius(w, b) - 0.75 * 1.5e-3).abs() < 1e-15,
+            "placed at 0.75 r"
         );
     }
     // Coal fines: their own material (index 2), the ballast keeps μ 0.8, and the time step is
@@ -89,6 +89,57 @@ fn fines_placed_smaller_grow_to_full_size_before_consolidation() {
             (radius(w, b) - 1.5e-3).abs() < 1e-15,
             "not grown to full size"
         );
+    }
+}
+
+#[test]
+fn fines_settle_into_the_voids_with_the_ballast_held_still() {
+    let sc = scene(&|t| t.replace("vci_percent = 40.0", "vci_percent = 20.0"));
+    let mut test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let f = test.fines.clone().unwrap();
+    let fines = f.first_body..f.first_body + f.count;
+    let ballast_before = test.world.bodies.pos[..f.first_body].to_vec();
+    let (dt, critical) = (test.world.dt_s, test.world.critical_dt_s);
+    let height = |t: &DirectShearTest| -> f64 {
+        t.world.bodies.pos[fines.clone()]
+            .iter()
+            .map(|p| p.z)
+            .sum::<f64>()
+            / f.count as f64
+    };
+    let z0 = height(&test);
+    let (touching0, _) = test.fines_state().unwrap();
+    let (steps, speed, settle_dt) = test.settle_fines(0.4).unwrap().unwrap();
+    // The step is the fines' own: larger than the test's (here set by 12 mm spheres at
+    // kn 0.52e8 N/m), within 0.25 of a coal fine's translational bound 2·√(m/k) with
+    // k ≈ 1.27e4 N/m, m = 1280·(4/3)π(1.5 mm)³.
+    let m = 1280.0 * 4.0 / 3.0 * std::f64::consts::PI * 1.5e-3f64.powi(3);
+    let bound = 0.25 * 2.0 * (m / 1.27e4).sqrt();
+    assert!(
+        settle_dt > 1.5 * dt && settle_dt <= bound,
+        "settling step {settle_dt:e} against {dt:e} and {bound:e}"
+    );
+    assert!(steps > 100 && steps <= 2000 + (0.4 / settle_dt) as u64 + 1);
+    assert!(
+        speed < 0.05 * 0.2 || steps > (0.4 / settle_dt) as u64,
+        "{speed}"
+    );
+    // The ballast was held: not a bit of it moved; the world's step is the test's again.
+    assert_eq!(&test.world.bodies.pos[..f.first_body], &ballast_before[..]);
+    assert_eq!((test.world.dt_s, test.world.critical_dt_s), (dt, critical));
+    assert!(!test.world.bodies.fixed[..f.first_body].iter().any(|&x| x));
+    // The fines fell onto the ballast and the floor, none through it: placed without
+    // overlap none touches anything; settled, most rest on something (the rest still roll or
+    // fall through the voids at the end, which the mean-speed criterion allows).
+    let z1 = height(&test);
+    assert!(z1 < z0 - 1e-3, "mean height {z0} -> {z1}");
+    let (touching1, _) = test.fines_state().unwrap();
+    assert!(
+        touching0 < 0.01 && touching1 > 0.7,
+        "{touching0} -> {touching1}"
+    );
+    for p in &test.world.bodies.pos[fines] {
+        assert!(p.z > 1.5e-3 * 0.9 && (0.0..0.1).contains(&p.x) && (0.0..0.1).contains(&p.y));
     }
 }
 

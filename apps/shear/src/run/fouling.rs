@@ -15,6 +15,26 @@ pub fn apply_overrides(
     scene: &mut DirectShearScene,
     fouling: Option<&str>,
     vci_percent: Option<f64>,
+    coating: bool,
+) -> Result<(), String> {
+    apply_model(scene, fouling, vci_percent)?;
+    if coating {
+        match scene.fouling.as_mut() {
+            Some(f) if f.model == "fines" => f.coating = true,
+            _ => {
+                return Err(
+                    "--coating applies to fines in the voids (--fouling coal or clay)".into(),
+                )
+            }
+        }
+    }
+    Ok(())
+}
+
+fn apply_model(
+    scene: &mut DirectShearScene,
+    fouling: Option<&str>,
+    vci_percent: Option<f64>,
 ) -> Result<(), String> {
     if let Some(v) = vci_percent {
         if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
@@ -48,6 +68,7 @@ pub fn apply_overrides(
                     preset: preset.unwrap_or("coal").into(),
                     seed: scene.specimen.seed,
                     placement_radius_factor: 1.0,
+                    coating: false,
                     coal: None,
                     clay: None,
                 });
@@ -72,7 +93,8 @@ pub fn apply_overrides(
 /// What `summary.json` says about the fouling.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct FoulingReport {
-    /// `fines-coal`, `fines-clay` or `reduced-friction`.
+    /// `fines-coal`, `fines-clay` (`-coated` with the friction lowered too) or
+    /// `reduced-friction`.
     pub model: String,
     /// Fines placed (none with reduced friction).
     pub fines: Option<usize>,

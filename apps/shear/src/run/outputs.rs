@@ -67,6 +67,9 @@ pub struct Summary {
     pub shear_velocity_m_s: f64,
     /// Whether the run reached its shear displacement (false when stopped).
     pub complete: bool,
+    /// Why the run stopped early (an instability), when it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
     /// Fouling model (`fines-coal`, `fines-clay`, `reduced-friction`), when fouled.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fouling: Option<String>,

@@ -5,6 +5,7 @@
 mod chart;
 mod curves;
 mod geogrid;
+mod series;
 mod state;
 
 use std::path::Path;
@@ -16,6 +17,7 @@ use plotters::prelude::*;
 
 pub use curves::{EnvelopeFigure, HistogramFigure, StressDilatancyFigure};
 pub use geogrid::GeogridStrainFigure;
+pub use series::SeriesFigure;
 pub use state::{DepthFigure, DisplacementFigure, ForceChainFigure, RoseFigure};
 
 /// Where DejaVu Sans is on Debian-like systems (`fonts-dejavu-core`).

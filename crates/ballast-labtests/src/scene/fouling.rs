@@ -47,6 +47,10 @@ pub struct FoulingSection {
     /// in the box before consolidation (f < 1 reaches VCIs that random placement jams below).
     #[serde(default = "one")]
     pub placement_radius_factor: f64,
+    /// Model `fines`: also lower the ballast friction by VCI (seed 001's proposed method: the
+    /// fines coat the rock surfaces, its Table 2's friction of the fouled assembly).
+    #[serde(default)]
+    pub coating: bool,
     /// Coal fines: overrides of the preset.
     #[serde(default)]
     pub coal: Option<FinesMaterialSection>,
@@ -103,6 +107,7 @@ impl FoulingSection {
             "fines" => Ok(FoulingModel::Fines {
                 preset: self.preset_with_overrides()?,
                 vci_percent: v,
+                coating: self.coating,
             }),
             "reduced-friction" => Ok(FoulingModel::ReducedFriction { vci_percent: v }),
             m => Err(format!(
@@ -174,6 +179,7 @@ impl FoulingSection {
         let FoulingModel::Fines {
             preset,
             vci_percent,
+            ..
         } = self.model()?
         else {
             return Ok(None);
