@@ -73,7 +73,8 @@ pub struct RunArgs {
     /// fines coating the rock; overrides fouling.coating).
     #[arg(long)]
     pub coating: bool,
-    /// Run a geogrid scene without its grid (the unreinforced reference of the same scene).
+    /// Run a geogrid scene without its grid (the unreinforced reference of the same scene);
+    /// with `--specimen` of a reinforced run, the same ballast with its grid taken out.
     #[arg(long)]
     pub no_geogrid: bool,
     #[command(flatten)]
@@ -157,6 +158,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             prep.specimen
         }
     };
+    let mut specimen = specimen;
+    if args.no_geogrid && specimen.geogrid_positions_m.take().is_some() {
+        eprintln!(
+            "--no-geogrid: the specimen's grid is taken out (the same ballast, unreinforced)"
+        );
+    }
     specimen.save(&out.join("specimen.json"))?;
     let (fines, report) = fouling::place(&scene, &specimen)?;
     let opts = args.recording.clone();

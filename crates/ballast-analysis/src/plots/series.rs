@@ -70,6 +70,7 @@ impl SeriesFigure<'_> {
         }
         if text {
             c.configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
                 .background_style(WHITE.mix(0.8))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 12))
