@@ -78,5 +78,27 @@ fn geogrid_run_writes_strain_field_max_strain_and_broken_bonds() {
         (first - 0.006).abs() < 1e-12,
         "clamped junction moved to x = {first}"
     );
+    // The same specimen with its grid taken out: the unreinforced reference of the same ballast.
+    let bare = dir.join("bare");
+    let (ok, _, stderr) = common::shear(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--no-geogrid",
+        "--specimen",
+        out.join("specimen.json").to_str().unwrap(),
+        "--out",
+        bare.to_str().unwrap(),
+    ]);
+    assert!(ok && stderr.contains("grid is taken out"), "{stderr}");
+    let sb = common::summary(&bare);
+    assert!(sb["broken_bonds"].is_null(), "{sb}");
+    assert_eq!(sb["clumps"], s["clumps"]);
+    let bodies = std::fs::read_to_string(bare.join("states/end/bodies.csv")).unwrap();
+    assert!(
+        !bodies
+            .lines()
+            .any(|l| l.split(',').nth(kind) == Some("grid")),
+        "grid bodies in the run without the grid"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
