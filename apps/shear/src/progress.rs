@@ -51,6 +51,10 @@ impl Progress {
     pub fn set(&self, pos: u64) {
         self.0.set_position(pos);
     }
+    /// Change the total.
+    pub fn set_length(&self, total: u64) {
+        self.0.set_length(total);
+    }
     /// Show a message after the bar.
     pub fn message(&self, msg: String) {
         self.0.set_message(msg);

@@ -112,8 +112,17 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci, args.coating)?;
     if args.no_geogrid {
-        if let Some(g) = scene.geogrid.as_mut() {
-            g.enabled = false;
+        match scene.geogrid.as_mut().filter(|g| g.enabled) {
+            Some(g) => g.enabled = false,
+            // With --specimen the grid to take out may be the specimen's.
+            None if args.specimen.is_none() => {
+                return Err(
+                    "--no-geogrid: the scene has no [geogrid] (or geogrid.enabled = false), so \
+                     there is no grid to take out"
+                        .into(),
+                )
+            }
+            None => {}
         }
     }
     scene.validate()?;
@@ -292,14 +301,36 @@ fn shear(
         scene.test.safety_factor,
         test.world.critical_dt_s
     );
-    if let Some((n, speed, dt)) = test.settle_fines(0.4)? {
+    let settled = {
+        let bar = Progress::new(1, "settling fines");
+        let r = test.settle_fines_with_progress(0.4, &mut |n, total| {
+            bar.set_length(total);
+            bar.set(n);
+        });
+        bar.finish();
+        r?
+    };
+    if let Some((n, speed, dt, mass_scale)) = settled {
+        let scaled = if mass_scale > 1.0 {
+            format!(" (fines {mass_scale:.1} times heavier while settling)")
+        } else {
+            String::new()
+        };
         eprintln!(
-            "fines settled with the ballast held in {n} steps of {dt:.2e} s: mean speed {speed:.1e} m/s, {:.0} % below the shear plane",
+            "fines settled with the ballast held in {n} steps of {dt:.2e} s{scaled}: mean speed {speed:.1e} m/s, {:.0} % below the shear plane",
             100.0 * test.fines_below_shear_plane().unwrap_or(0.0)
         );
     }
     let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
-    let steps = test.consolidate(consolidation_max)?;
+    let steps = {
+        let bar = Progress::new(1, "consolidating");
+        let r = test.consolidate_with_progress(consolidation_max, &mut |n, total| {
+            bar.set_length(total);
+            bar.set(n);
+        });
+        bar.finish();
+        r?
+    };
     eprintln!(
         "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}",
         scene.test.normal_stress_pa * 1e-3,

@@ -158,3 +158,22 @@ fn bad_geogrid_fields_are_named() {
         );
     }
 }
+
+#[test]
+fn no_geogrid_on_a_scene_without_one_is_refused() {
+    // Nothing to take out: the flag would be a silent no-op, so it is an error naming it.
+    let e = error_of(
+        "no_grid",
+        "direct_shear_fresh.toml",
+        &|t| t,
+        &["--no-geogrid"],
+    );
+    assert!(e.contains("--no-geogrid") && e.contains("[geogrid]"), "{e}");
+    let e = error_of(
+        "grid_off",
+        "direct_shear_geogrid.toml",
+        &|t| t.replace("enabled = true", "enabled = false"),
+        &["--no-geogrid"],
+    );
+    assert!(e.contains("--no-geogrid"), "{e}");
+}

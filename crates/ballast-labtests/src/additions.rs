@@ -86,6 +86,9 @@ pub struct FinesInWorld {
 /// Stages and steps per stage of the growth of fines placed smaller.
 const FINES_GROWTH: (u64, u64) = (10, 200);
 
+/// While settling, the fines' step is at least this many test steps (by density scaling).
+pub const SETTLE_STEP_RATIO: f64 = 10.0;
+
 impl FinesInWorld {
     /// Fines `f` built as bodies from `first_body`; placed smaller than full size, their
     /// spheres are shrunk to the placed radii now and grown by [`FinesInWorld::grow`].
@@ -135,11 +138,13 @@ impl FinesInWorld {
 
     /// Let the fines settle into the voids with everything else held still: the ballast (and
     /// a grid) fixed, the step that of the fines alone (`safety_factor` of their critical
-    /// step, about 40 times the ballast's for coal), grown first when placed smaller, then
+    /// step, 12 times the ballast's for coal; fines lighter than that, such as clay, are
+    /// density-scaled to at least [`SETTLE_STEP_RATIO`] test steps), grown first when placed smaller, then
     /// cycled until their mean speed is below `rest_speed_m_s` (checked every 100 steps, at
     /// most `max_steps`). Placed in the middle of a void a fine falls at 0.3 g under local
     /// damping 0.7: at the ballast's step this takes longer than the whole shear stage.
-    /// Returns the steps taken, the mean speed reached and the step used; the world's step,
+    /// Returns the steps taken, the mean speed reached, the step used and the mass scale
+    /// (1 when none); the fines' masses, the world's step,
     /// critical step and fixed bodies are restored.
     pub fn settle(
         &mut self,
@@ -147,13 +152,32 @@ impl FinesInWorld {
         safety_factor: f64,
         max_time_s: f64,
         rest_speed_m_s: f64,
-    ) -> Result<(u64, f64, f64), String> {
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<(u64, f64, f64, f64), String> {
         let fines = self.first_body..self.first_body + self.count;
         let was_fixed = world.bodies.fixed.clone();
         for (k, f) in world.bodies.fixed.iter_mut().enumerate() {
             *f |= !fines.contains(&k);
         }
         let (dt, critical) = (world.dt_s, world.critical_dt_s);
+        // Density scaling (PFC's way for a quasi-static stage): fines whose own step would be
+        // under SETTLE_STEP_RATIO test steps are made heavier while they settle. Gravity and
+        // local damping act in proportion to the mass, so they fall as before; only the
+        // stiffness-limited step grows. Coal's step is already 12 test steps (unscaled).
+        let own = crate::prepare::critical_step_of_free_bodies(world);
+        let mass_scale = (SETTLE_STEP_RATIO * dt / (safety_factor * own))
+            .powi(2)
+            .max(1.0);
+        let saved_mass: Vec<(f64, Vec3)> = fines
+            .clone()
+            .map(|k| (world.bodies.mass[k], world.bodies.inertia[k]))
+            .collect();
+        if mass_scale > 1.0 {
+            for k in fines.clone() {
+                world.bodies.mass[k] *= mass_scale;
+                world.bodies.inertia[k] *= mass_scale;
+            }
+        }
         world.critical_dt_s = crate::prepare::critical_step_of_free_bodies(world);
         let settled = world
             .set_time_step(TimeStep::SafetyFactor(safety_factor))
@@ -168,15 +192,20 @@ impl FinesInWorld {
                         .map_err(|e| format!("settling the fines: {e}"))?;
                     n += 1;
                     if n.is_multiple_of(100) {
+                        progress(n, max_steps);
                         speed = self.mean_speed_m_s(world);
                         if speed < rest_speed_m_s {
                             break;
                         }
                     }
                 }
-                Ok((n, speed, world.dt_s))
+                Ok((n, speed, world.dt_s, mass_scale))
             });
         world.bodies.fixed = was_fixed;
+        for (k, (m, i)) in fines.zip(saved_mass) {
+            world.bodies.mass[k] = m;
+            world.bodies.inertia[k] = i;
+        }
         world.critical_dt_s = critical;
         world.dt_s = dt;
         settled

@@ -279,6 +279,15 @@ impl DirectShearTest {
     /// `max_steps`). The plate height then becomes the reference of the vertical displacement.
     /// Returns the steps taken.
     pub fn consolidate(&mut self, max_steps: u64) -> Result<u64, String> {
+        self.consolidate_with_progress(max_steps, &mut |_, _| {})
+    }
+
+    /// [`DirectShearTest::consolidate`], calling `progress(steps, most steps)` every 500 steps.
+    pub fn consolidate_with_progress(
+        &mut self,
+        max_steps: u64,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<u64, String> {
         let mut n = 0;
         if let Some(f) = self.fines.as_mut() {
             n += f.grow(&mut self.world)?;
@@ -290,6 +299,9 @@ impl DirectShearTest {
         while n < max_steps {
             let s = self.step(false)?;
             n += 1;
+            if n.is_multiple_of(500) {
+                progress(n, max_steps);
+            }
             let v = self.world.walls[self.walls.plate].velocity_m_s.z;
             if (s.normal_stress_pa - target).abs() < 0.01 * target && v.abs() < slow {
                 calm += 1;
@@ -401,15 +413,27 @@ impl DirectShearTest {
     /// Let the fines settle with the ballast held ([`FinesInWorld::settle`]: at most
     /// `max_time_s` of simulated time, until their mean speed is below 5 % of the shear
     /// velocity: a few percolate down through the skeleton for much longer and finish in
-    /// the consolidation). Returns the steps taken, the mean speed reached and the step used, s; none
-    /// without fines.
-    pub fn settle_fines(&mut self, max_time_s: f64) -> Result<Option<(u64, f64, f64)>, String> {
+    /// the consolidation). Returns the steps taken, the mean speed reached, the step used, s,
+    /// and the fines' mass scale while settling; none without fines.
+    pub fn settle_fines(
+        &mut self,
+        max_time_s: f64,
+    ) -> Result<Option<(u64, f64, f64, f64)>, String> {
+        self.settle_fines_with_progress(max_time_s, &mut |_, _| {})
+    }
+
+    /// [`DirectShearTest::settle_fines`], calling `progress(steps, most steps)` every 100 steps.
+    pub fn settle_fines_with_progress(
+        &mut self,
+        max_time_s: f64,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Option<(u64, f64, f64, f64)>, String> {
         let Some(f) = self.fines.as_mut() else {
             return Ok(None);
         };
         let rest = 0.05 * self.shear_velocity_m_s;
         let safety = self.world.dt_s / self.world.critical_dt_s;
-        let r = f.settle(&mut self.world, safety, max_time_s, rest)?;
+        let r = f.settle(&mut self.world, safety, max_time_s, rest, progress)?;
         self.update_slow();
         Ok(Some(r))
     }

@@ -24,10 +24,14 @@
 //! **Material** ([`GeogridMaterial::seed_003`], seed 003 Table 1): density 972 kg/m³, ball
 //! kn = ks = 5.91e6 N/m, μ = 0.47, damping 0.7; parallel bond λ = 0.5, k̄n printed as
 //! "452 × 10⁷ kPa/m", i.e. 4.52e12 Pa/m (k̄s, not printed, taken equal), bond strength printed
-//! as "6.27 × 10⁷" with a unit of force that a strength cannot have; read here as 6.27e7 Pa for
-//! both σ̄c and τ̄c. With these a rib stretches E·A/L: E = k̄n·ℓ_bond = 18 GPa for a 4 mm
-//! bond, and a rib bond breaks in pure tension at σ̄c/(k̄n·ℓ_bond) ≈ 0.35 % bond strain.
-//! Both readings are documented choices, not measurements: change them in the scene.
+//! as "6.27 × 10⁷" with a unit of force that a strength cannot have; read here in the kPa of
+//! the stiffness row beside it, 6.27e10 Pa, for both σ̄c and τ̄c. With these a rib stretches
+//! E·A/L: E = k̄n·ℓ_bond = 18 GPa for a 4 mm bond, and a rib bond breaks in pure tension at
+//! σ̄c/(k̄n·ℓ_bond) ≈ 350 % bond strain, i.e. not in a direct shear test. Read as Pa
+//! (6.27e7) it breaks at 0.35 %: in the quick-box runs a quarter of the bonds then broke and
+//! the ribs reached 13–17 % strain, where seed 003 reports an intact grid at about 1.2 %; with
+//! the kPa reading no bond breaks and the ribs stay below 1 % (docs/geogrid.md). Both are
+//! readings, not measurements: change them in the scene.
 //!
 //! **Strain** ([`Geogrid::strain`]): per rib segment (junction to junction), the axial strain
 //! (ℓ − ℓ0)/ℓ0 and the strain in the shear direction, ∂u_x/∂x along an x-rib and ∂u_x/∂y along
@@ -162,8 +166,8 @@ impl GeogridMaterial {
                 radius_multiplier: 0.5,
                 normal_stiffness_pa_m: 4.52e12,
                 shear_stiffness_pa_m: 4.52e12,
-                normal_strength_pa: 6.27e7,
-                shear_strength_pa: 6.27e7,
+                normal_strength_pa: 6.27e10,
+                shear_strength_pa: 6.27e10,
             },
         }
     }

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use ballast_core::BodyKind;
+use ballast_labtests::additions::SETTLE_STEP_RATIO;
 use ballast_labtests::{DirectShearScene, DirectShearTest, Specimen, SpecimenParticle};
 
 fn scenes_dir() -> PathBuf {
@@ -53,6 +54,12 @@ fn specimen() -> Specimen {
     s
 }
 
+/// Mean height of the fines' centres, m.
+fn mean_fines_height_m(t: &DirectShearTest, fines: &std::ops::Range<usize>) -> f64 {
+    let p = &t.world.bodies.pos[fines.clone()];
+    p.iter().map(|p| p.z).sum::<f64>() / p.len() as f64
+}
+
 #[test]
 fn fines_placed_smaller_grow_to_full_size_before_consolidation() {
     let sc = scene(&|t| t.replace("vci_percent = 40.0", "vci_percent = 20.0"));
@@ -100,25 +107,24 @@ fn fines_settle_into_the_voids_with_the_ballast_held_still() {
     let fines = f.first_body..f.first_body + f.count;
     let ballast_before = test.world.bodies.pos[..f.first_body].to_vec();
     let (dt, critical) = (test.world.dt_s, test.world.critical_dt_s);
-    let height = |t: &DirectShearTest| -> f64 {
-        t.world.bodies.pos[fines.clone()]
-            .iter()
-            .map(|p| p.z)
-            .sum::<f64>()
-            / f.count as f64
-    };
+    let height = |t: &DirectShearTest| mean_fines_height_m(t, &fines);
     let z0 = height(&test);
     let (touching0, _) = test.fines_state().unwrap();
-    let (steps, speed, settle_dt) = test.settle_fines(0.4).unwrap().unwrap();
-    // The step is the fines' own: larger than the test's (here set by 12 mm spheres at
-    // kn 0.52e8 N/m), within 0.25 of a coal fine's translational bound 2·√(m/k) with
-    // k ≈ 1.27e4 N/m, m = 1280·(4/3)π(1.5 mm)³.
+    let mass_before = test.world.bodies.mass.clone();
+    let (steps, speed, settle_dt, mass_scale) = test.settle_fines(0.4).unwrap().unwrap();
+    // The step is the fines' own: 0.25 of a coal fine's translational bound 2·√(m/k) with
+    // k ≈ 1.27e4 N/m, m = 1280·(4/3)π(1.5 mm)³, unless that is under SETTLE_STEP_RATIO test
+    // steps (here set by 12 mm spheres at kn 0.52e8 N/m): then the fines are made heavier
+    // while they settle, to exactly that many test steps.
     let m = 1280.0 * 4.0 / 3.0 * std::f64::consts::PI * 1.5e-3f64.powi(3);
     let bound = 0.25 * 2.0 * (m / 1.27e4).sqrt();
-    assert!(
-        settle_dt > 1.5 * dt && settle_dt <= bound,
-        "settling step {settle_dt:e} against {dt:e} and {bound:e}"
-    );
+    if mass_scale == 1.0 {
+        assert!(settle_dt >= SETTLE_STEP_RATIO * dt && settle_dt <= bound);
+    } else {
+        assert!(mass_scale > 1.0 && settle_dt > bound);
+        assert!((settle_dt / (SETTLE_STEP_RATIO * dt) - 1.0).abs() < 1e-9);
+    }
+    assert_eq!(test.world.bodies.mass, mass_before);
     assert!(steps > 100 && steps <= 2000 + (0.4 / settle_dt) as u64 + 1);
     assert!(
         speed < 0.05 * 0.2 || steps > (0.4 / settle_dt) as u64,
@@ -162,4 +168,35 @@ fn reduced_friction_sets_the_table_value_in_the_world() {
             "VCI {vci}"
         );
     }
+}
+
+#[test]
+fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
+    let sc = scene(&|t| {
+        t.replace("vci_percent = 40.0", "vci_percent = 5.0")
+            .replace("preset = \"coal\"", "preset = \"clay\"")
+    });
+    let mut test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let f = test.fines.clone().unwrap();
+    let fines = f.first_body..f.first_body + f.count;
+    let mass_before = test.world.bodies.mass.clone();
+    let inertia_before = test.world.bodies.inertia.clone();
+    let dt = test.world.dt_s;
+    let z = |t: &DirectShearTest| mean_fines_height_m(t, &fines);
+    let z0 = z(&test);
+    let (steps, _, settle_dt, mass_scale) = test.settle_fines(0.05).unwrap().unwrap();
+    // A clay grain (0.6 mm, 2700 kg/m³) on kn 1.27e4 N/m has its own step under 10 test
+    // steps: it is made heavier so that the settling step is 10 test steps (to round-off).
+    assert!(mass_scale > 1.0, "{mass_scale}");
+    assert!(
+        (settle_dt / (SETTLE_STEP_RATIO * dt) - 1.0).abs() < 1e-9,
+        "{settle_dt:e} vs {dt:e}"
+    );
+    assert!(steps > 100);
+    // Afterwards every body has its own mass and inertia again, to the bit.
+    assert_eq!(test.world.bodies.mass, mass_before);
+    assert_eq!(test.world.bodies.inertia, inertia_before);
+    assert_eq!(test.world.dt_s, dt);
+    // Heavier or not, the fines fell under gravity (0.05 s at 0.3 g is 3.7 mm).
+    assert!(z(&test) < z0 - 1e-3, "{z0} -> {}", z(&test));
 }

@@ -34,6 +34,14 @@ impl PairOut {
 /// Pairs per parallel work item; fixed, so chunk sums do not depend on the thread count.
 pub(crate) const CHUNK: usize = 1024;
 
+/// Bodies per parallel work item of the body pass; fixed for the same reason. Smaller than
+/// [`CHUNK`]: a clump carries the work of all its spheres, and a test of a few hundred clumps
+/// must still split over the threads.
+pub(crate) const BODY_CHUNK: usize = 256;
+
+/// Sphere–wall pairs per parallel work item.
+const WALL_CHUNK: usize = 512;
+
 /// Per-chunk results of the pair loop.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct ChunkStats {
@@ -186,34 +194,54 @@ impl World {
             dashpots |= st.dashpot;
         }
 
-        // Sphere–wall pairs (few: sequential keeps it simple and ordered).
+        // Sphere–wall pairs, in fixed chunks as the sphere pairs (a shear box has thousands).
         let walls = &self.walls;
-        for (k, &(si, w)) in c.wall_pairs.iter().enumerate() {
-            let (si, w) = (si as usize, w as usize);
-            let wall = &walls[w];
-            let r = s.radius[si];
-            let Some(ov) = wall.geometry.overlap(Vec3::from(s.pos[si]), r) else {
-                c.wall_out[k] = PairOut::default();
-                c.wall_hist[k] = ContactHistory::default();
-                continue;
-            };
-            let bi = s.body[si] as usize;
-            let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
-            let kin = ContactKinematics {
-                normal: ov.normal,
-                depth_m: ov.depth_m,
-                relative_velocity_m_s: wall.velocity_m_s - vi,
-                relative_angular_velocity_rad_s: -b.omega[bi],
-                effective_mass_kg: b.mass[bi],
-                dt_s: dt,
-            };
-            let idx = s.material[si] as usize * nm + wall.material as usize;
-            let f = laws[idx].force(&params[idx], &kin, &mut c.wall_hist[k]);
-            dashpots |= f.damping_force_on_j_n != Vec3::zeros();
-            if ov.depth_m / r > worst.0 {
-                worst = (ov.depth_m / r, k as u32, true);
+        let wall_pairs = &c.wall_pairs;
+        let wstats = &mut self.scratch.wall_chunk_stats;
+        wstats.clear();
+        wstats.resize(wall_pairs.len().div_ceil(WALL_CHUNK), ChunkStats::default());
+        c.wall_out
+            .par_chunks_mut(WALL_CHUNK)
+            .zip(c.wall_hist.par_chunks_mut(WALL_CHUNK))
+            .zip(wstats.par_iter_mut())
+            .enumerate()
+            .for_each(|(chunk, ((out, hist), st))| {
+                let base = chunk * WALL_CHUNK;
+                for k in 0..out.len() {
+                    let (si, w) = wall_pairs[base + k];
+                    let (si, w) = (si as usize, w as usize);
+                    let wall = &walls[w];
+                    let r = s.radius[si];
+                    let Some(ov) = wall.geometry.overlap(Vec3::from(s.pos[si]), r) else {
+                        out[k] = PairOut::default();
+                        hist[k] = ContactHistory::default();
+                        continue;
+                    };
+                    let bi = s.body[si] as usize;
+                    let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
+                    let kin = ContactKinematics {
+                        normal: ov.normal,
+                        depth_m: ov.depth_m,
+                        relative_velocity_m_s: wall.velocity_m_s - vi,
+                        relative_angular_velocity_rad_s: -b.omega[bi],
+                        effective_mass_kg: b.mass[bi],
+                        dt_s: dt,
+                    };
+                    let idx = s.material[si] as usize * nm + wall.material as usize;
+                    let f = laws[idx].force(&params[idx], &kin, &mut hist[k]);
+                    st.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
+                    if ov.depth_m / r > st.worst_fraction {
+                        st.worst_fraction = ov.depth_m / r;
+                        st.worst_pair = (base + k) as u32;
+                    }
+                    out[k] = PairOut::touching(&f, &ov);
+                }
+            });
+        for st in wstats.iter() {
+            if st.worst_fraction > worst.0 {
+                worst = (st.worst_fraction, st.worst_pair, true);
             }
-            c.wall_out[k] = PairOut::touching(&f, &ov);
+            dashpots |= st.dashpot;
         }
 
         self.scratch.dashpots = dashpots;
@@ -270,17 +298,17 @@ impl World {
         damp.resize(n, (Vec3::zeros(), Vec3::zeros()));
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(CHUNK), BodyChunk::default());
+        sums.resize(n.div_ceil(BODY_CHUNK), BodyChunk::default());
         (
-            b.force.par_chunks_mut(CHUNK),
-            b.torque.par_chunks_mut(CHUNK),
-            damp.par_chunks_mut(CHUNK),
+            b.force.par_chunks_mut(BODY_CHUNK),
+            b.torque.par_chunks_mut(BODY_CHUNK),
+            damp.par_chunks_mut(BODY_CHUNK),
             sums.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
             .for_each(|(chunk, (force, torque, damp, sums))| {
-                let base = chunk * CHUNK;
+                let base = chunk * BODY_CHUNK;
                 for i in 0..force.len() {
                     let k = base + i;
                     let l = body_load::<DASHPOTS>(c, k, pos[k], g * mass[k]);

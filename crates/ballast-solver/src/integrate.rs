@@ -8,10 +8,9 @@
 //! with v the current (half-step) velocity component.
 
 use ballast_core::{Quat, Vec3};
-use nalgebra::{Unit, Vector3};
 use rayon::prelude::*;
 
-use crate::accumulate::{body_load, CHUNK};
+use crate::accumulate::{body_load, BODY_CHUNK};
 use crate::{SolverError, World};
 
 #[inline]
@@ -32,23 +31,67 @@ fn damp(f: Vec3, v: Vec3, alpha: f64) -> Vec3 {
     )
 }
 
-/// Turn a free body by `h` about its principal axis `axis`: orientation and body-frame angular
-/// momentum change, the world angular momentum does not.
-#[inline]
-fn principal_turn(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, axis: usize, h: f64) {
-    let theta = lb[axis] / inertia[axis] * h;
+/// cos θ, sin θ, cos(θ/2) and sin(θ/2). For the tiny turns of a DEM step (|θ| < 1e-2) from
+/// their Taylor series to θ⁴, as in [`turn_by`] (first omitted terms below 3e-17 relative), all
+/// four from θ² at once instead of two calls to `sin_cos` (ten calls per clump per step): the
+/// turns of a drift are a chain, each needs the last one's momentum, so its length is what
+/// counts.
+#[inline(always)]
+fn turn_cos_sin(theta: f64) -> [f64; 4] {
+    let t2 = theta * theta;
+    if t2 < 1e-4 {
+        [
+            1.0 + t2 * (t2 * (1.0 / 24.0) - 0.5),
+            theta + theta * t2 * (t2 * (1.0 / 120.0) - 1.0 / 6.0),
+            1.0 + t2 * (t2 * (1.0 / 384.0) - 1.0 / 8.0),
+            0.5 * theta + theta * t2 * (t2 * (1.0 / 3840.0) - 1.0 / 48.0),
+        ]
+    } else {
+        let (s, c) = theta.sin_cos();
+        let (sh, ch) = (0.5 * theta).sin_cos();
+        [c, s, ch, sh]
+    }
+}
+
+/// Turn a free body about its principal axis `AXIS` by θ = L_axis·`h_over_i` (`h` over the
+/// moment of inertia about that axis): orientation and body-frame angular momentum change,
+/// the world angular momentum does not (to round-off).
+#[inline(always)]
+fn principal_turn<const AXIS: usize>(q: &mut Quat, lb: &mut Vec3, h_over_i: f64) {
+    let theta = lb[AXIS] * h_over_i;
     if theta == 0.0 {
         return;
     }
-    let (s, c) = theta.sin_cos();
-    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let [c, s, ch, sh] = turn_cos_sin(theta);
+    let (a, b) = ((AXIS + 1) % 3, (AXIS + 2) % 3);
     // Body axes turn by +θ, so components in the body frame turn by −θ.
     let (la, lb_) = (lb[a], lb[b]);
     lb[a] = c * la + s * lb_;
     lb[b] = -s * la + c * lb_;
-    let mut ax = Vector3::zeros();
-    ax[axis] = 1.0;
-    *q *= Quat::from_axis_angle(&Unit::new_unchecked(ax), theta);
+    // q ← q ⊗ (cos θ/2, sin θ/2 · e_axis): w' = w·ch − sh·q_axis,
+    // v' = ch·v + sh·w·e_axis + sh·(v × e_axis).
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let r = match AXIS {
+        0 => nalgebra::Quaternion::new(
+            w * ch - sh * x,
+            ch * x + sh * w,
+            ch * y + sh * z,
+            ch * z - sh * y,
+        ),
+        1 => nalgebra::Quaternion::new(
+            w * ch - sh * y,
+            ch * x - sh * z,
+            ch * y + sh * w,
+            ch * z + sh * x,
+        ),
+        _ => nalgebra::Quaternion::new(
+            w * ch - sh * z,
+            ch * x + sh * y,
+            ch * y - sh * x,
+            ch * z + sh * w,
+        ),
+    };
+    *q = Quat::new_unchecked(r);
 }
 
 /// Turn `q` by the rotation vector `phi` (world frame): q ← exp(φ/2)·q, exactly. For the tiny
@@ -93,11 +136,12 @@ pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
 #[inline]
 pub(crate) fn free_rotation(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, dt: f64) {
     let h = 0.5 * dt;
-    principal_turn(q, lb, inertia, 0, h);
-    principal_turn(q, lb, inertia, 1, h);
-    principal_turn(q, lb, inertia, 2, dt);
-    principal_turn(q, lb, inertia, 1, h);
-    principal_turn(q, lb, inertia, 0, h);
+    let (h0, h1, d2) = (h / inertia.x, h / inertia.y, dt / inertia.z);
+    principal_turn::<0>(q, lb, h0);
+    principal_turn::<1>(q, lb, h1);
+    principal_turn::<2>(q, lb, d2);
+    principal_turn::<1>(q, lb, h1);
+    principal_turn::<0>(q, lb, h0);
     q.renormalize_fast();
 }
 
@@ -186,8 +230,9 @@ fn advance(
         turn_by(q, *w * dt);
     } else {
         let i = *inertia;
-        let lw = q.transform_vector(&q.inverse_transform_vector(w).component_mul(&i)) + t * dt;
-        let mut lb = q.inverse_transform_vector(&lw);
+        // Body-frame angular momentum after the torque kick: I·(q⁻¹ω) + q⁻¹(T·Δt).
+        let mut lb =
+            q.inverse_transform_vector(w).component_mul(&i) + q.inverse_transform_vector(&(t * dt));
         free_rotation(q, &mut lb, &i, dt);
         *w = q.transform_vector(&lb.component_div(&i));
     }
@@ -266,24 +311,24 @@ impl World {
         let b = &mut self.bodies;
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(CHUNK), BodyChunk::default());
+        sums.resize(n.div_ceil(BODY_CHUNK), BodyChunk::default());
         let damp = &self.scratch.damp;
         let (mass, inertia, iso, fixed) = (&b.mass, &b.inertia, &b.isotropic, &b.fixed);
         (
-            b.pos.par_chunks_mut(CHUNK),
-            b.vel.par_chunks_mut(CHUNK),
-            b.omega.par_chunks_mut(CHUNK),
-            b.q_wp.par_chunks_mut(CHUNK),
-            b.force.par_chunks_mut(CHUNK),
-            b.torque.par_chunks_mut(CHUNK),
-            b.applied_force.par_chunks_mut(CHUNK),
-            b.applied_torque.par_chunks_mut(CHUNK),
+            b.pos.par_chunks_mut(BODY_CHUNK),
+            b.vel.par_chunks_mut(BODY_CHUNK),
+            b.omega.par_chunks_mut(BODY_CHUNK),
+            b.q_wp.par_chunks_mut(BODY_CHUNK),
+            b.force.par_chunks_mut(BODY_CHUNK),
+            b.torque.par_chunks_mut(BODY_CHUNK),
+            b.applied_force.par_chunks_mut(BODY_CHUNK),
+            b.applied_torque.par_chunks_mut(BODY_CHUNK),
             sums.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
             .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums))| {
-                let base = chunk * CHUNK;
+                let base = chunk * BODY_CHUNK;
                 for i in 0..x.len() {
                     let k = base + i;
                     let dashpot = if SUM_LOADS {
@@ -355,6 +400,31 @@ impl World {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Unit, Vector3};
+
+    #[test]
+    fn principal_turn_matches_the_exact_rotation() {
+        let q0 = Quat::from_euler_angles(0.3, -1.1, 2.0);
+        for axis in 0..3 {
+            for theta in [1e-9, -3e-4, 7e-3, 0.3] {
+                let mut lb = Vec3::new(0.4, -0.7, 1.1);
+                let h_over_i = theta / lb[axis];
+                let mut q = q0;
+                let world_l = q0 * lb;
+                match axis {
+                    0 => principal_turn::<0>(&mut q, &mut lb, h_over_i),
+                    1 => principal_turn::<1>(&mut q, &mut lb, h_over_i),
+                    _ => principal_turn::<2>(&mut q, &mut lb, h_over_i),
+                }
+                let mut e = Vector3::zeros();
+                e[axis] = 1.0;
+                let exact = q0 * Quat::from_axis_angle(&Unit::new_unchecked(e), theta);
+                assert!(q.angle_to(&exact) < 1e-15, "axis {axis}, θ {theta}");
+                // The world angular momentum does not change.
+                assert!((q * lb - world_l).norm() < 1e-15 * world_l.norm());
+            }
+        }
+    }
 
     #[test]
     fn turn_by_matches_the_exact_rotation() {

@@ -182,6 +182,8 @@ fn check_wall(k: usize, w: &WallDef) -> Result<(), SolverError> {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
     pub chunk_stats: Vec<crate::accumulate::ChunkStats>,
+    /// The same for the sphere–wall pairs.
+    pub wall_chunk_stats: Vec<crate::accumulate::ChunkStats>,
     /// Per-chunk sums of the body pass.
     pub body_chunks: Vec<crate::integrate::BodyChunk>,
     /// Dashpot force and torque on each body this step (only on steps with bonds, where the
