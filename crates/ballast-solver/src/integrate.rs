@@ -108,9 +108,10 @@ pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
     }
     let (c, s_over_t) = if t2 < 1e-4 {
         // cos(θ/2) and sin(θ/2)/θ to θ⁴
+        // (Multiplications by the reciprocals: a division costs a sphere-step several ns.)
         (
-            1.0 - t2 / 8.0 + t2 * t2 / 384.0,
-            0.5 - t2 / 48.0 + t2 * t2 / 3840.0,
+            1.0 - t2 * 0.125 + t2 * t2 * (1.0 / 384.0),
+            0.5 - t2 * (1.0 / 48.0) + t2 * t2 * (1.0 / 3840.0),
         )
     } else {
         let t = t2.sqrt();
