@@ -23,7 +23,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a lab test (direct shear); with no scene, the built-in quick test (about a minute).
+    /// Run a lab test (direct shear); with no scene, the built-in quick test (about 2 minutes on 2 cores).
     Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
