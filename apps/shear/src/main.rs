@@ -23,7 +23,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a lab test (direct shear); with no scene, the built-in quick test (about 2 minutes on 2 cores).
+    /// Run a lab test (direct shear); with no scene, the built-in quick test (about 75 s on 2 cores).
     Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
@@ -37,13 +37,23 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
-    let result = match cli.command {
+    // The whole command runs on a worker of one thread pool (RAYON_NUM_THREADS threads, else
+    // one per core): each step opens several parallel loops, and started from outside the
+    // pool every one of them would hand its work to a sleeping worker and wait for it.
+    let pool = match rayon::ThreadPoolBuilder::new().build() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start the thread pool: {e}");
+            std::process::exit(1);
+        }
+    };
+    let result = pool.install(|| match cli.command {
         Command::Run(a) => run::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Resume(a) => checkpoint::resume(a),
         Command::Bench(a) => bench::run(a),
         Command::Analyze(a) => analyze::run(a),
-    };
+    });
     if let Err(e) = result {
         eprintln!("error: {e}");
         std::process::exit(1);

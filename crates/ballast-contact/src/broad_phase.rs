@@ -129,25 +129,31 @@ impl BroadPhase {
     fn drift_exceeded(&self, centers: &[[f64; 3]], radii: &[f64]) -> bool {
         use rayon::prelude::*;
         let half = 0.5 * self.skin;
-        centers
-            .par_iter()
-            .with_min_len(8192)
-            .zip(radii.par_iter())
-            .zip(self.ref_centers.par_iter().zip(self.ref_radii.par_iter()))
-            .any(|((c, &r), (c0, &r0))| {
-                let d = [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]];
+        // Plain loops over fixed chunks, no early exit: the compiler keeps them branch-free
+        // (an element-wise parallel iterator called a closure per sphere).
+        const CHUNK: usize = 2048;
+        centers.par_chunks(CHUNK).enumerate().any(|(chunk, c)| {
+            let base = chunk * CHUNK;
+            let r = &radii[base..base + c.len()];
+            let c0 = &self.ref_centers[base..base + c.len()];
+            let r0 = &self.ref_radii[base..base + c.len()];
+            let mut stale = false;
+            for k in 0..c.len() {
+                let d = [c[k][0] - c0[k][0], c[k][1] - c0[k][1], c[k][2] - c0[k][2]];
                 let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                let grow = r - r0;
-                // NaN (position or radius) also asks for a rebuild; the common no-growth case
-                // needs no square root.
-                d2.is_nan()
-                    || grow.is_nan()
-                    || if grow > 0.0 {
+                let grow = r[k] - r0[k];
+                // NaN (position or radius) also asks for a rebuild; the common no-growth
+                // case needs no square root.
+                stale |= d2.is_nan()
+                    | grow.is_nan()
+                    | if grow > 0.0 {
                         d2.sqrt() + grow > half
                     } else {
                         d2 > half * half
-                    }
-            })
+                    };
+            }
+            stale
+        })
     }
 
     fn rebuild(&mut self, centers: &[[f64; 3]], radii: &[f64], group: &[u32]) {

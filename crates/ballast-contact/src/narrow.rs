@@ -115,7 +115,14 @@ impl WallGeometry {
     pub fn overlap(&self, x: Vec3, r: f64) -> Option<Overlap> {
         let (depth, normal) = match *self {
             WallGeometry::Plane { point, normal } => (r - (x - point).dot(&normal), -normal),
-            WallGeometry::Rectangle { normal: wn, .. } => {
+            WallGeometry::Rectangle {
+                normal: wn, center, ..
+            } => {
+                // Farther from the plate's plane than r: apart, whatever the closest point (most
+                // candidates of a box end here, without the clamped projection).
+                if (x - center).dot(&wn).abs() >= r {
+                    return None;
+                }
                 let q = self.closest_point(x);
                 let d = q - x;
                 let dist = d.norm();

@@ -34,10 +34,17 @@ impl PairOut {
 /// Pairs per parallel work item; fixed, so chunk sums do not depend on the thread count.
 pub(crate) const CHUNK: usize = 1024;
 
-/// Bodies per parallel work item of the body pass; fixed for the same reason. Smaller than
-/// [`CHUNK`]: a clump carries the work of all its spheres, and a test of a few hundred clumps
-/// must still split over the threads.
-pub(crate) const BODY_CHUNK: usize = 256;
+/// Bodies per parallel work item of the body pass: about 2048 spheres' work (a clump carries
+/// the work of all its spheres), at most 256 bodies, and at least 16 items when the world has
+/// that many bodies, so a test of a few hundred clumps still splits over the threads. It
+/// depends on the world's size only, never on the thread count, so the chunk sums do not
+/// either.
+pub(crate) fn body_chunk(n_bodies: usize, n_spheres: usize) -> usize {
+    let spheres_per_body = (n_spheres / n_bodies.max(1)).max(1);
+    (2048 / spheres_per_body)
+        .min(n_bodies.div_ceil(16))
+        .clamp(8, 256)
+}
 
 /// Sphere–wall pairs per parallel work item.
 const WALL_CHUNK: usize = 512;
@@ -143,8 +150,10 @@ impl World {
             .zip(c.live.par_chunks_mut(CHUNK))
             .zip(stats.par_iter_mut())
             .enumerate()
-            .for_each(|(chunk, (((out, hist), live), st))| {
+            .for_each(|(chunk, (((out, hist), live), stats_out))| {
                 let base = chunk * CHUNK;
+                // Kept local and stored once: neighbouring chunks' stats share cache lines.
+                let mut st = ChunkStats::default();
                 for k in 0..out.len() {
                     let (i, j) = pairs[base + k];
                     let (i, j) = (i as usize, j as usize);
@@ -184,6 +193,7 @@ impl World {
                     }
                     out[k] = PairOut::touching(&f, &ov);
                 }
+                *stats_out = st;
             });
         let mut worst = (0.0, 0u32, false);
         let mut dashpots = false;
@@ -205,8 +215,9 @@ impl World {
             .zip(c.wall_hist.par_chunks_mut(WALL_CHUNK))
             .zip(wstats.par_iter_mut())
             .enumerate()
-            .for_each(|(chunk, ((out, hist), st))| {
+            .for_each(|(chunk, ((out, hist), stats_out))| {
                 let base = chunk * WALL_CHUNK;
+                let mut st = ChunkStats::default();
                 for k in 0..out.len() {
                     let (si, w) = wall_pairs[base + k];
                     let (si, w) = (si as usize, w as usize);
@@ -236,6 +247,7 @@ impl World {
                     }
                     out[k] = PairOut::touching(&f, &ov);
                 }
+                *stats_out = st;
             });
         for st in wstats.iter() {
             if st.worst_fraction > worst.0 {
@@ -293,30 +305,33 @@ impl World {
         let b = &mut self.bodies;
         let (pos, mass) = (&b.pos, &b.mass);
         let n = b.len();
+        let chunk_len = body_chunk(n, self.spheres.len());
         let damp = &mut self.scratch.damp;
         damp.clear();
         damp.resize(n, (Vec3::zeros(), Vec3::zeros()));
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(BODY_CHUNK), BodyChunk::default());
+        sums.resize(n.div_ceil(chunk_len), BodyChunk::default());
         (
-            b.force.par_chunks_mut(BODY_CHUNK),
-            b.torque.par_chunks_mut(BODY_CHUNK),
-            damp.par_chunks_mut(BODY_CHUNK),
+            b.force.par_chunks_mut(chunk_len),
+            b.torque.par_chunks_mut(chunk_len),
+            damp.par_chunks_mut(chunk_len),
             sums.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
-            .for_each(|(chunk, (force, torque, damp, sums))| {
-                let base = chunk * BODY_CHUNK;
+            .for_each(|(chunk, (force, torque, damp, sums_out))| {
+                let base = chunk * chunk_len;
+                let mut slip = 0.0;
                 for i in 0..force.len() {
                     let k = base + i;
                     let l = body_load::<DASHPOTS>(c, k, pos[k], g * mass[k]);
                     force[i] = l.force;
                     torque[i] = l.torque;
                     damp[i] = l.dashpot;
-                    sums.slip += l.slip;
+                    slip += l.slip;
                 }
+                sums_out.slip = slip;
             });
         let mut slip = 0.0;
         for s in sums.iter() {
@@ -341,5 +356,24 @@ impl World {
                 self.ledger.damping_dissipated_j -= o.damp_force.dot(&wall.velocity_m_s) * dt;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::body_chunk;
+
+    #[test]
+    fn body_chunks_split_small_tests_and_keep_large_worlds_coarse() {
+        // The quick direct shear test: 597 clumps of 15 spheres must give both threads work.
+        let quick = body_chunk(597, 8955);
+        assert!(597usize.div_ceil(quick) >= 16, "{quick}");
+        // A bed of single spheres: the largest chunk.
+        assert_eq!(body_chunk(100_000, 100_000), 256);
+        // About 2048 spheres of work per chunk for clumps in a large world.
+        assert_eq!(body_chunk(10_000, 100_000), 204);
+        // Degenerate worlds still get a valid chunk.
+        assert_eq!(body_chunk(0, 0), 8);
+        assert_eq!(body_chunk(3, 3), 8);
     }
 }

@@ -10,7 +10,7 @@
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
 
-use crate::accumulate::{body_load, BODY_CHUNK};
+use crate::accumulate::{body_chunk, body_load};
 use crate::{SolverError, World};
 
 #[inline]
@@ -309,27 +309,30 @@ impl World {
         self.applied_is_unbalanced = !stores_applied;
         let c = &self.contacts;
         let n = self.bodies.len();
+        let chunk_len = body_chunk(n, self.spheres.len());
         let b = &mut self.bodies;
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(BODY_CHUNK), BodyChunk::default());
+        sums.resize(n.div_ceil(chunk_len), BodyChunk::default());
         let damp = &self.scratch.damp;
         let (mass, inertia, iso, fixed) = (&b.mass, &b.inertia, &b.isotropic, &b.fixed);
         (
-            b.pos.par_chunks_mut(BODY_CHUNK),
-            b.vel.par_chunks_mut(BODY_CHUNK),
-            b.omega.par_chunks_mut(BODY_CHUNK),
-            b.q_wp.par_chunks_mut(BODY_CHUNK),
-            b.force.par_chunks_mut(BODY_CHUNK),
-            b.torque.par_chunks_mut(BODY_CHUNK),
-            b.applied_force.par_chunks_mut(BODY_CHUNK),
-            b.applied_torque.par_chunks_mut(BODY_CHUNK),
+            b.pos.par_chunks_mut(chunk_len),
+            b.vel.par_chunks_mut(chunk_len),
+            b.omega.par_chunks_mut(chunk_len),
+            b.q_wp.par_chunks_mut(chunk_len),
+            b.force.par_chunks_mut(chunk_len),
+            b.torque.par_chunks_mut(chunk_len),
+            b.applied_force.par_chunks_mut(chunk_len),
+            b.applied_torque.par_chunks_mut(chunk_len),
             sums.par_iter_mut(),
         )
             .into_par_iter()
             .enumerate()
-            .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums))| {
-                let base = chunk * BODY_CHUNK;
+            .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums_out))| {
+                let base = chunk * chunk_len;
+                // Kept local and stored once: neighbouring chunks' sums share cache lines.
+                let mut sums = BodyChunk::default();
                 for i in 0..x.len() {
                     let k = base + i;
                     let dashpot = if SUM_LOADS {
@@ -366,6 +369,7 @@ impl World {
                     }
                     sums.dissipated += d;
                 }
+                *sums_out = sums;
             });
         let (mut slip, mut dissipated, mut bad) = (0.0, 0.0, None);
         for s in sums.iter() {

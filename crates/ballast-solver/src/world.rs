@@ -235,6 +235,9 @@ pub struct World {
     pub(crate) applied_is_unbalanced: bool,
 }
 
+/// Spheres per parallel work item of the centre update.
+const SPHERE_CHUNK: usize = 2048;
+
 impl World {
     /// Advance one step. On error the state is left as it was at the failing step.
     pub fn step(&mut self) -> Result<(), SolverError> {
@@ -295,18 +298,33 @@ impl World {
         use rayon::prelude::*;
         let b = &self.bodies;
         let s = &mut self.spheres;
+        let (body, offset) = (&s.body, &s.offset);
         s.pos
-            .par_iter_mut()
-            .with_min_len(4096)
-            .zip(s.body.par_iter().zip(s.offset.par_iter()))
-            .for_each(|(p, (&body, off))| {
-                let body = body as usize;
-                let x = if b.isotropic[body] {
-                    b.pos[body]
-                } else {
-                    b.pos[body] + b.q_wp[body] * off
-                };
-                *p = x.into();
+            .par_chunks_mut(SPHERE_CHUNK)
+            .enumerate()
+            .for_each(|(chunk, pos)| {
+                let base = chunk * SPHERE_CHUNK;
+                let body = &body[base..base + pos.len()];
+                let offset = &offset[base..base + pos.len()];
+                // Fixed chunks with a plain loop (an element-wise parallel iterator called a
+                // closure per sphere). A clump's spheres are consecutive: its rotation matrix
+                // is made once for all of them (nine products per sphere, not a quaternion
+                // rotation each).
+                let mut last = u32::MAX;
+                let mut rot = nalgebra::Matrix3::identity();
+                for ((p, &body), off) in pos.iter_mut().zip(body).zip(offset) {
+                    let k = body as usize;
+                    let x = if b.isotropic[k] {
+                        b.pos[k]
+                    } else {
+                        if body != last {
+                            rot = *b.q_wp[k].to_rotation_matrix().matrix();
+                            last = body;
+                        }
+                        b.pos[k] + rot * off
+                    };
+                    *p = x.into();
+                }
             });
     }
 
