@@ -301,6 +301,7 @@ fn shear(
         scene.test.safety_factor,
         test.world.critical_dt_s
     );
+    let stage = std::time::Instant::now();
     let settled = {
         let bar = Progress::new(1, "settling fines");
         let r = test.settle_fines_with_progress(0.4, &mut |n, total| {
@@ -317,10 +318,12 @@ fn shear(
             String::new()
         };
         eprintln!(
-            "fines settled with the ballast held in {n} steps of {dt:.2e} s{scaled}: mean speed {speed:.1e} m/s, {:.0} % below the shear plane",
-            100.0 * test.fines_below_shear_plane().unwrap_or(0.0)
+            "fines settled with the ballast held in {n} steps of {dt:.2e} s{scaled}: mean speed {speed:.1e} m/s, {:.0} % below the shear plane, {:.0} s",
+            100.0 * test.fines_below_shear_plane().unwrap_or(0.0),
+            stage.elapsed().as_secs_f64()
         );
     }
+    let stage = std::time::Instant::now();
     let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
     let steps = {
         let bar = Progress::new(1, "consolidating");
@@ -332,10 +335,11 @@ fn shear(
         r?
     };
     eprintln!(
-        "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}",
+        "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}, {:.0} s",
         scene.test.normal_stress_pa * 1e-3,
         test.porosity(),
-        test.world.unbalanced_force_ratio()
+        test.world.unbalanced_force_ratio(),
+        stage.elapsed().as_secs_f64()
     );
     if let Some((touching, speed)) = test.fines_state() {
         eprintln!(

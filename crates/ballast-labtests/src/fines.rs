@@ -579,9 +579,14 @@ pub fn place_fines(
         ));
     }
     let volume: f64 = radii[..count].iter().map(|&r| sphere_volume(r)).sum();
+    // Random sequential addition leaves neighbours far apart in the list; in space-filling
+    // order the contact loops find a fine's neighbours (and their bodies) in cache.
+    let order = morton_order(&centres, extent);
+    let centres: Vec<[f64; 3]> = order.iter().map(|&k| centres[k]).collect();
+    let sorted_radii: Vec<f64> = order.iter().map(|&k| radii[k]).collect();
     let placement = FinesPlacement {
         centres_m: centres,
-        radii_m: radii[..count].to_vec(),
+        radii_m: sorted_radii,
         placement_radius_factor: factor,
         count,
         target_count: radii.len(),
@@ -604,6 +609,26 @@ pub fn place_fines(
         });
     }
     Ok(placement)
+}
+
+/// Indices of `points` (in the box `[0, extent]`) sorted along the Z-order (Morton) curve of a
+/// 1024³ grid; ties keep their order, so the result depends on the points only.
+fn morton_order(points: &[[f64; 3]], extent: [f64; 3]) -> Vec<usize> {
+    // Spread the 10 bits of `v` to every third bit.
+    fn spread(v: u64) -> u64 {
+        let mut x = v & 0x3ff;
+        x = (x | (x << 16)) & 0x0300_00ff;
+        x = (x | (x << 8)) & 0x0300_f00f;
+        x = (x | (x << 4)) & 0x030c_30c3;
+        (x | (x << 2)) & 0x0924_9249
+    }
+    let code = |p: &[f64; 3]| {
+        let q = |a: usize| ((p[a] / extent[a]).clamp(0.0, 1.0) * 1023.0) as u64;
+        spread(q(0)) | spread(q(1)) << 1 | spread(q(2)) << 2
+    };
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by_key(|&k| code(&points[k]));
+    order
 }
 
 fn sphere_volume(r: f64) -> f64 {
@@ -686,4 +711,54 @@ fn fines_overlap_excluding(
         }
     }
     worst
+}
+
+#[cfg(test)]
+mod tests {
+    use super::morton_order;
+    use ballast_core::rng::Rng;
+
+    #[test]
+    fn morton_order_keeps_neighbours_near_in_the_list() {
+        let extent = [0.3, 0.3, 0.2];
+        let mut rng = Rng::new(7);
+        let pts: Vec<[f64; 3]> = (0..20_000)
+            .map(|_| {
+                [
+                    rng.range(0.0, extent[0]),
+                    rng.range(0.0, extent[1]),
+                    rng.range(0.0, extent[2]),
+                ]
+            })
+            .collect();
+        let step = |order: &[usize]| {
+            order
+                .windows(2)
+                .map(|w| {
+                    let (a, b) = (pts[w[0]], pts[w[1]]);
+                    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+                })
+                .sum::<f64>()
+                / (order.len() - 1) as f64
+        };
+        let random: Vec<usize> = (0..pts.len()).collect();
+        let sorted = morton_order(&pts, extent);
+        // A permutation, the same for the same points.
+        let mut seen = sorted.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, random);
+        assert_eq!(sorted, morton_order(&pts, extent));
+        // Random points are ~0.15 m apart in list order; along the curve, a few mean spacings
+        // (20 000 points in 0.018 m³: spacing ~1 cm).
+        let (before, after) = (step(&random), step(&sorted));
+        assert!(after < 0.1 * before, "{after} vs {before}");
+        // The curve's first steps: x, then y, then z.
+        let corner = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
+        assert_eq!(morton_order(&corner, [1023.0; 3]), vec![0, 1, 2, 3]);
+    }
 }
