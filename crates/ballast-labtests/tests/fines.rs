@@ -208,9 +208,14 @@ fn an_impossible_target_says_the_largest_vci_reached_and_that_is_reachable() {
     let (ob, ow, of) = brute_force(&sp, placement);
     assert!(ob.max(ow).max(of) <= 1e-15);
     // Asking for 0.5 % less than what was reached succeeds: with the same seed the process is
-    // the same up to the smaller count.
+    // the same up to the smaller count, so its fines are some of the jammed packing's (both
+    // lists are in space-filling order, not in the order of placement).
     let f = place_fines(&sp, reached_vci_percent * 0.995, &o).unwrap();
-    assert_eq!(f.centres_m[..], placement.centres_m[..f.count]);
+    let bits = |c: &[f64; 3]| c.map(f64::to_bits);
+    let jammed: std::collections::HashSet<[u64; 3]> =
+        placement.centres_m.iter().map(bits).collect();
+    assert!(f.count < placement.count);
+    assert!(f.centres_m.iter().all(|c| jammed.contains(&bits(c))));
 }
 
 #[test]
