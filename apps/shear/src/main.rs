@@ -40,6 +40,15 @@ fn main() {
     // The whole command runs on a worker of one thread pool (RAYON_NUM_THREADS threads, else
     // one per core): each step opens several parallel loops, and started from outside the
     // pool every one of them would hand its work to a sleeping worker and wait for it.
+    // rayon falls back to one thread per core on a value it cannot read; say so instead.
+    if let Ok(v) = std::env::var("RAYON_NUM_THREADS") {
+        if v.parse::<usize>().is_err() {
+            eprintln!(
+                "error: RAYON_NUM_THREADS must be a whole number of threads (0: one per core), got {v:?}"
+            );
+            std::process::exit(1);
+        }
+    }
     let pool = match rayon::ThreadPoolBuilder::new().build() {
         Ok(p) => p,
         Err(e) => {

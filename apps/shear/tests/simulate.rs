@@ -185,3 +185,16 @@ fn recordings_and_bad_checkpoints() {
         "{err}"
     );
 }
+
+#[test]
+fn an_unreadable_thread_count_is_named() {
+    let (ok, err) = run(shear()
+        .env("RAYON_NUM_THREADS", "two")
+        .args(["simulate", "no-such-scene.toml", "--out"])
+        .arg(tmp("threads")));
+    assert!(!ok);
+    assert!(
+        err.contains("RAYON_NUM_THREADS") && err.contains("\"two\""),
+        "{err}"
+    );
+}
