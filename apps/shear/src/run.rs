@@ -69,6 +69,10 @@ pub struct RunArgs {
     /// Void Contaminant Index of the fouling, % (overrides fouling.vci_percent).
     #[arg(long)]
     pub vci: Option<f64>,
+    /// With fines: test steps per step of the fines (0: the largest their critical step
+    /// allows; 1: every step, as the ballast; overrides fouling.step_ratio).
+    #[arg(long)]
+    pub fines_step_ratio: Option<u32>,
     /// With fines: also lower the ballast friction by VCI (seed 001's proposed method, the
     /// fines coating the rock; overrides fouling.coating).
     #[arg(long)]
@@ -111,6 +115,12 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
         scene.specimen.shape = Shape::Spheres;
     }
     fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci, args.coating)?;
+    if let Some(r) = args.fines_step_ratio {
+        match scene.fouling.as_mut() {
+            Some(f) if f.model == "fines" => f.step_ratio = r,
+            _ => return Err("--fines-step-ratio needs fines (--fouling coal|clay --vci V)".into()),
+        }
+    }
     if args.no_geogrid {
         match scene.geogrid.as_mut().filter(|g| g.enabled) {
             Some(g) => g.enabled = false,
@@ -341,6 +351,13 @@ fn shear(
         test.world.unbalanced_force_ratio(),
         stage.elapsed().as_secs_f64()
     );
+    if test.fines.is_some() {
+        let r = test.fines_step_ratio();
+        eprintln!(
+            "fines on their own step: {:.2e} s, once every {r} test steps ([fouling] step_ratio; 1: every step)",
+            test.world.dt_s * r as f64
+        );
+    }
     if let Some((touching, speed)) = test.fines_state() {
         eprintln!(
             "fines at the start of shearing: {:.0} % touching a particle, a wall or a fine, mean speed {:.1e} m/s, {:.0} % below the shear plane",
@@ -530,6 +547,7 @@ fn shear_loop(
         fouling: pr.fouling.as_ref().map(|f| f.model.clone()),
         fines: pr.fouling.as_ref().and_then(|f| f.fines),
         vci_percent: pr.fouling.as_ref().map(|f| f.vci_percent),
+        fines_step_ratio: test.fines.as_ref().map(|_| test.fines_step_ratio()),
         ballast_friction: test.world.materials[0].friction,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,

@@ -87,6 +87,18 @@ fn bad_fouling_fields_are_named() {
             "--coating",
         ),
         (
+            "step_ratio",
+            Box::new(|t| t.replace("step_ratio = 0 ", "step_ratio = -2 ")),
+            vec![],
+            "step_ratio",
+        ),
+        (
+            "cli_step_ratio",
+            Box::new(|t| t),
+            vec!["--fouling", "reduced-friction", "--fines-step-ratio", "3"],
+            "--fines-step-ratio",
+        ),
+        (
             "coating_type",
             Box::new(|t| {
                 t.replace(
@@ -113,6 +125,14 @@ fn bad_fouling_fields_are_named() {
         &["--vci", "40"],
     );
     assert!(e.contains("--fouling"), "{e}");
+    // A step ratio for fines on a scene without them.
+    let e = error_of(
+        "fresh_step_ratio",
+        "direct_shear_fresh.toml",
+        &|t| t,
+        &["--fines-step-ratio", "2"],
+    );
+    assert!(e.contains("--fines-step-ratio needs fines"), "{e}");
 }
 
 #[test]

@@ -37,6 +37,15 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         "{stderr}"
     );
     assert_eq!(s["ballast_friction"].as_f64().unwrap(), 0.8, "fines keep μ");
+    // The fines on their own step: the ratio is reported and printed.
+    let ratio = s["fines_step_ratio"]
+        .as_u64()
+        .expect("summary.json lacks fines_step_ratio");
+    assert!(ratio >= 1, "{ratio}");
+    assert!(
+        stderr.contains(&format!("once every {ratio} test steps")),
+        "{stderr}"
+    );
     // The fines are bodies of the run to its end, still inside the box.
     let bodies = std::fs::read_to_string(out.join("states/end/bodies.csv")).unwrap();
     let mut rows = bodies.lines();

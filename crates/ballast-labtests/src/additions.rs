@@ -81,6 +81,8 @@ pub struct FinesInWorld {
     pub count: usize,
     /// Full radii still to be reached and the placement factor (none once grown).
     growth: Option<(Vec<f64>, f64)>,
+    /// `[fouling] step_ratio` (0: automatic).
+    pub step_ratio: u32,
 }
 
 /// Stages and steps per stage of the growth of fines placed smaller.
@@ -108,6 +110,7 @@ impl FinesInWorld {
             first_body,
             count: p.count,
             growth,
+            step_ratio: f.setup.step_ratio,
         }
     }
 
@@ -164,7 +167,7 @@ impl FinesInWorld {
         // under SETTLE_STEP_RATIO test steps are made heavier while they settle. Gravity and
         // local damping act in proportion to the mass, so they fall as before; only the
         // stiffness-limited step grows. Coal's step is already 12 test steps (unscaled).
-        let own = crate::prepare::critical_step_of_free_bodies(world);
+        let own = world.critical_time_step_of(0);
         let mass_scale = (SETTLE_STEP_RATIO * dt / (safety_factor * own))
             .powi(2)
             .max(1.0);
@@ -178,7 +181,7 @@ impl FinesInWorld {
                 world.bodies.inertia[k] *= mass_scale;
             }
         }
-        world.critical_dt_s = crate::prepare::critical_step_of_free_bodies(world);
+        world.critical_dt_s = world.critical_time_step_of(0);
         let settled = world
             .set_time_step(TimeStep::SafetyFactor(safety_factor))
             .map_err(|e| format!("settling the fines: {e}"))

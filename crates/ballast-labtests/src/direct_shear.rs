@@ -292,6 +292,7 @@ impl DirectShearTest {
         if let Some(f) = self.fines.as_mut() {
             n += f.grow(&mut self.world)?;
         }
+        self.split_fines_step()?;
         let target = self.servo.target_stress_pa;
         let slow = 0.01 * self.shear_velocity_m_s;
         let mut calm = 0;
@@ -320,6 +321,46 @@ impl DirectShearTest {
         self.plate_start_z_m = self.walls.plate_z_m(&self.world);
         self.specimen_height_m = self.plate_start_z_m;
         Ok(n)
+    }
+
+    /// From now on advance the fines on their own longer step (multi-rate stepping,
+    /// [`ballast_solver::multirate`]): once every `[fouling] step_ratio` test steps, or with 0
+    /// the largest ratio within the test's safety factor of their critical step. Not with a
+    /// geogrid (its bodies follow the fines, and it has bonds): there the fines keep the
+    /// test's step. Returns the ratio in use (1: every step; none without fines).
+    pub fn split_fines_step(&mut self) -> Result<Option<u32>, String> {
+        let Some(f) = self.fines.as_ref() else {
+            return Ok(None);
+        };
+        if let Some(m) = self.world.multirate() {
+            return Ok(Some(m.ratio));
+        }
+        let last = f.first_body + f.count == self.world.bodies.len();
+        if self.geogrid.is_some() || !last {
+            if f.step_ratio > 1 {
+                return Err(format!(
+                    "fouling.step_ratio = {}: fines on their own step need a specimen without a geogrid",
+                    f.step_ratio
+                ));
+            }
+            return Ok(Some(1));
+        }
+        let ratio = match f.step_ratio {
+            0 => {
+                let safety = self.world.dt_s / self.world.critical_dt_s;
+                self.world.largest_multirate_ratio(f.first_body, safety)
+            }
+            r => r,
+        };
+        self.world
+            .set_multirate(f.first_body, ratio)
+            .map_err(|e| format!("fouling.step_ratio = {}: {e}", f.step_ratio))?;
+        Ok(Some(ratio))
+    }
+
+    /// Steps of the test per step of the fines (1 without multi-rate stepping).
+    pub fn fines_step_ratio(&self) -> u32 {
+        self.world.multirate().map_or(1, |m| m.ratio)
     }
 
     /// Steps needed to shear to `displacement_m`.

@@ -29,7 +29,7 @@
 
 use ballast_boundary::{ServoPlate, ShearBoxWalls};
 use ballast_core::{ClumpTemplate, Rng, Vec3};
-use ballast_solver::timestep::{body_critical_time_step, largest_pair_stiffness, TimeStep};
+use ballast_solver::timestep::TimeStep;
 use ballast_solver::World;
 
 use crate::geogrid::Geogrid;
@@ -300,7 +300,7 @@ pub fn prepare(
     };
     if grid.is_some() {
         // Fixed bodies are not integrated: the step is that of the ballast.
-        world.critical_dt_s = critical_step_of_free_bodies(&world);
+        world.critical_dt_s = world.critical_time_step_of(0);
         world
             .set_time_step(TimeStep::SafetyFactor(scene.test.safety_factor))
             .map_err(|e| format!("geogrid: {e}"))?;
@@ -443,27 +443,6 @@ fn relax(
     Ok(false)
 }
 
-/// Critical time step over the bodies that move (fixed ones are not integrated), s.
-pub(crate) fn critical_step_of_free_bodies(world: &World) -> f64 {
-    let mut used = vec![false; world.materials.len()];
-    for &m in &world.bodies.material {
-        used[m as usize] = true;
-    }
-    for w in &world.walls {
-        used[w.material as usize] = true;
-    }
-    let kmax: Vec<(f64, f64)> = (0..world.materials.len())
-        .map(|m| largest_pair_stiffness(&world.materials, &used, m))
-        .collect();
-    (0..world.bodies.len())
-        .filter(|&b| !world.bodies.fixed[b])
-        .map(|b| {
-            let (k, zeta) = kmax[world.bodies.material[b] as usize];
-            body_critical_time_step(&world.bodies, &world.spheres, b, k, 0.0, zeta)
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// Highest point of any particle (centre + bounding radius of its spheres), m.
 pub fn surface_z(world: &World) -> f64 {
     let s = &world.spheres;
@@ -488,9 +467,5 @@ pub fn pair_kn(world: &World) -> f64 {
 
 /// Number of contacts on the plate.
 pub fn plate_contacts(world: &World, idx: &ShearBoxWalls) -> usize {
-    world
-        .snapshot_contacts()
-        .iter()
-        .filter(|c| c.wall == Some(idx.plate))
-        .count()
+    world.wall_contact_count(idx.plate)
 }

@@ -40,18 +40,55 @@ fn specimen() -> Specimen {
             }
         }
     }
+    in_small_box(particles, 0.064)
+}
+
+/// Spheres `particles` in the 100 × 100 × 70 mm box under a plate at `plate_z_m`.
+fn in_small_box(particles: Vec<SpecimenParticle>, plate_z_m: f64) -> Specimen {
     let mut s = Specimen {
         length_m: 0.1,
         width_m: 0.1,
         height_m: 0.07,
-        plate_z_m: 0.064,
+        plate_z_m,
         porosity: 0.0,
         templates: Vec::new(),
         particles,
         geogrid_positions_m: None,
     };
-    s.porosity = 1.0 - s.solid_volume_m3() / (0.1 * 0.1 * 0.064);
+    s.porosity = 1.0 - s.solid_volume_m3() / (0.1 * 0.1 * plate_z_m);
     s
+}
+
+/// Four layers of 5 mm spheres stacked in each other's hollows (9 × 9, 8 × 8, 9 × 9, 8 × 8 at
+/// a pitch of 10.5 mm): a stable packing of particles light enough that the test's step
+/// (about 1.7e-6 s) is several times below the coal fines' own.
+fn small_sphere_specimen() -> Specimen {
+    let (r, pitch): (f64, f64) = (0.005, 0.0105);
+    // Centre height above the layer below: the hollow of four at half the pitch.
+    let rise = ((2.0 * r) * (2.0 * r) - 2.0 * (0.5 * pitch) * (0.5 * pitch)).sqrt() + 1e-5;
+    let mut particles = Vec::new();
+    for k in 0..4 {
+        let (n, offset) = if k % 2 == 0 {
+            (9, 0.0)
+        } else {
+            (8, 0.5 * pitch)
+        };
+        for i in 0..n {
+            for j in 0..n {
+                particles.push(SpecimenParticle {
+                    template: None,
+                    scale: r,
+                    position_m: [
+                        0.008 + offset + pitch * i as f64,
+                        0.008 + offset + pitch * j as f64,
+                        r + 1e-5 + rise * k as f64,
+                    ],
+                    orientation: [1.0, 0.0, 0.0, 0.0],
+                });
+            }
+        }
+    }
+    in_small_box(particles, r + rise * 3.0 + r + 1e-4)
 }
 
 /// Mean height of the fines' centres, m.
@@ -199,4 +236,71 @@ fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
     assert_eq!(test.world.dt_s, dt);
     // Heavier or not, the fines fell under gravity (0.05 s at 0.3 g is 3.7 mm).
     assert!(z(&test) < z0 - 1e-3, "{z0} -> {}", z(&test));
+}
+
+/// The fines on their own step (multi-rate, the default) consolidate the fouled specimen as
+/// the fines on the test's step do: after the same 40 000 steps the floor carries the same
+/// share of the plate load and weight, and the fines move as fast (the two runs are two
+/// realizations of a chaotic packing, so they agree in the mean, not in the bits; the test
+/// prints both). The ratio is the largest within the
+/// test's safety factor of the fines' critical step; `step_ratio = 1` switches it off.
+#[test]
+fn fines_on_their_own_step_consolidate_as_on_the_test_step() {
+    let run = |ratio: &str| {
+        let sc = scene(&|t| {
+            t.replace("vci_percent = 40.0", "vci_percent = 20.0")
+                .replace("step_ratio = 0 ", &format!("step_ratio = {ratio} "))
+        });
+        assert_eq!(sc.fouling.as_ref().unwrap().step_ratio.to_string(), ratio);
+        let mut test = DirectShearTest::new(&sc, &small_sphere_specimen()).unwrap();
+        test.settle_fines(0.4).unwrap();
+        assert_eq!(test.fines_step_ratio(), 1, "not split before consolidation");
+        test.consolidate(40_000).unwrap();
+        let w = &test.world;
+        let floor_n = -w.walls[test.walls.lower[0]].force_n.z;
+        let plate_n = w.walls[test.walls.plate].force_n.z;
+        let weight_n: f64 = w.bodies.mass.iter().map(|m| m * 9.81).sum();
+        let (_, speed) = test.fines_state().unwrap();
+        let f = test.fines.as_ref().unwrap();
+        let largest = w.largest_multirate_ratio(f.first_body, sc.test.safety_factor);
+        (
+            test.fines_step_ratio(),
+            largest,
+            floor_n / (plate_n + weight_n),
+            speed,
+        )
+    };
+    let (one, _, share_1, speed_1) = run("1");
+    let (auto, largest, share_auto, speed_auto) = run("0");
+    eprintln!(
+        "floor share {share_1:.3} / {share_auto:.3}, fines' mean speed {speed_1:.2e} / {speed_auto:.2e} m/s (every step / ratio {auto})"
+    );
+    assert_eq!(one, 1);
+    // Coal among 5 mm spheres: 0.25 of 2·√(m/(3.5k)) is five test steps.
+    assert!(largest >= 5, "{largest}");
+    assert_eq!(auto, largest);
+    assert!(
+        (share_auto - share_1).abs() < 0.03,
+        "floor share {share_1:.3} (every step) against {share_auto:.3} (ratio {auto})"
+    );
+    assert!(
+        (speed_auto / speed_1 - 1.0).abs() < 0.5,
+        "fines' mean speed {speed_1:.2e} against {speed_auto:.2e} m/s"
+    );
+}
+
+/// A ratio above what the fines' critical step allows is refused, naming the field.
+#[test]
+fn a_fines_step_ratio_above_their_critical_step_is_refused() {
+    let sc = scene(&|t| {
+        t.replace("vci_percent = 40.0", "vci_percent = 20.0")
+            .replace("step_ratio = 0 ", "step_ratio = 500 ")
+    });
+    let mut test = DirectShearTest::new(&sc, &small_sphere_specimen()).unwrap();
+    assert_eq!(sc.fouling.as_ref().unwrap().step_ratio, 500);
+    let e = test.consolidate(100).unwrap_err();
+    assert!(
+        e.contains("fouling.step_ratio = 500") && e.contains("critical time step"),
+        "{e}"
+    );
 }

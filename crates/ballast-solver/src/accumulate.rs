@@ -129,132 +129,238 @@ pub(crate) fn body_load<const DASHPOTS: bool>(
     l
 }
 
-impl World {
-    pub(crate) fn compute_contact_forces(&mut self) -> Result<(), SolverError> {
-        let nm = self.materials.len();
-        let dt = self.dt_s;
-        let (b, s) = (&self.bodies, &self.spheres);
-        let (params, laws) = (&self.pair_params, &self.laws);
-        let c = &mut self.contacts;
-        c.ensure_live();
+/// What the pair loops need of the world, borrowed once.
+struct PairInputs<'a> {
+    bodies: &'a crate::Bodies,
+    spheres: &'a crate::Spheres,
+    params: &'a [ballast_contact::PairParameters],
+    laws: &'a [ballast_contact::Law],
+    n_materials: usize,
+}
 
-        // Sphere–sphere pairs.
-        let n_chunks = c.pairs.len().div_ceil(CHUNK);
-        let stats = &mut self.scratch.chunk_stats;
-        stats.clear();
-        stats.resize(n_chunks, ChunkStats::default());
-        let pairs = &c.pairs;
-        c.out
-            .par_chunks_mut(CHUNK)
-            .zip(c.hist.par_chunks_mut(CHUNK))
-            .zip(c.live.par_chunks_mut(CHUNK))
-            .zip(stats.par_iter_mut())
-            .enumerate()
-            .for_each(|(chunk, (((out, hist), live), stats_out))| {
-                let base = chunk * CHUNK;
-                // Kept local and stored once: neighbouring chunks' stats share cache lines.
-                let mut st = ChunkStats::default();
-                for k in 0..out.len() {
-                    let (i, j) = pairs[base + k];
-                    let (i, j) = (i as usize, j as usize);
-                    let (ri, rj) = (s.radius[i], s.radius[j]);
-                    let Some(ov) =
-                        sphere_sphere(Vec3::from(s.pos[i]), ri, Vec3::from(s.pos[j]), rj)
-                    else {
-                        // Not touching: the slot must read as default; it already does
-                        // unless it was live.
-                        if live[k] {
-                            out[k] = PairOut::default();
-                            hist[k] = ContactHistory::default();
-                            live[k] = false;
-                        }
-                        continue;
-                    };
-                    live[k] = true;
-                    let (bi, bj) = (s.body[i] as usize, s.body[j] as usize);
-                    let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
-                    let vj = b.vel[bj] + b.omega[bj].cross(&(ov.point_m - b.pos[bj]));
-                    let (mi, mj) = (b.mass[bi], b.mass[bj]);
-                    let kin = ContactKinematics {
-                        normal: ov.normal,
-                        depth_m: ov.depth_m,
-                        relative_velocity_m_s: vj - vi,
-                        relative_angular_velocity_rad_s: b.omega[bj] - b.omega[bi],
-                        effective_mass_kg: mi * mj / (mi + mj),
-                        dt_s: dt,
-                    };
-                    let idx = s.material[i] as usize * nm + s.material[j] as usize;
-                    let f = laws[idx].force(&params[idx], &kin, &mut hist[k]);
-                    st.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
-                    let frac = ov.depth_m / ri.min(rj);
-                    if frac > st.worst_fraction {
-                        st.worst_fraction = frac;
-                        st.worst_pair = (base + k) as u32;
-                    }
-                    out[k] = PairOut::touching(&f, &ov);
-                }
-                *stats_out = st;
-            });
-        let mut worst = (0.0, 0u32, false);
-        let mut dashpots = false;
-        for st in stats.iter() {
-            if st.worst_fraction > worst.0 {
-                worst = (st.worst_fraction, st.worst_pair, false);
-            }
-            dashpots |= st.dashpot;
+/// The worst overlap of a set of chunks (fraction of the radius, pair index) and whether any
+/// pair carried a dashpot force.
+fn fold_stats(stats: &[ChunkStats]) -> (f64, u32, bool) {
+    let mut worst = (0.0, 0u32, false);
+    for st in stats {
+        if st.worst_fraction > worst.0 {
+            worst = (st.worst_fraction, st.worst_pair, worst.2);
         }
+        worst.2 |= st.dashpot;
+    }
+    worst
+}
 
-        // Sphere–wall pairs, in fixed chunks as the sphere pairs (a shear box has thousands).
-        let walls = &self.walls;
-        let wall_pairs = &c.wall_pairs;
-        let wstats = &mut self.scratch.wall_chunk_stats;
-        wstats.clear();
-        wstats.resize(wall_pairs.len().div_ceil(WALL_CHUNK), ChunkStats::default());
-        c.wall_out
-            .par_chunks_mut(WALL_CHUNK)
-            .zip(c.wall_hist.par_chunks_mut(WALL_CHUNK))
-            .zip(wstats.par_iter_mut())
-            .enumerate()
-            .for_each(|(chunk, ((out, hist), stats_out))| {
-                let base = chunk * WALL_CHUNK;
-                let mut st = ChunkStats::default();
-                for k in 0..out.len() {
-                    let (si, w) = wall_pairs[base + k];
-                    let (si, w) = (si as usize, w as usize);
-                    let wall = &walls[w];
-                    let r = s.radius[si];
-                    let Some(ov) = wall.geometry.overlap(Vec3::from(s.pos[si]), r) else {
+/// Pairs `range` of a list, each evaluated over the time `dt` since its last evaluation.
+struct Span {
+    range: std::ops::Range<usize>,
+    dt: f64,
+}
+
+impl Span {
+    /// One default `ChunkStats` per chunk of `chunk` pairs of the span.
+    fn reset_stats(&self, stats: &mut Vec<ChunkStats>, chunk: usize) {
+        stats.clear();
+        stats.resize(self.range.len().div_ceil(chunk), ChunkStats::default());
+    }
+}
+
+impl PairInputs<'_> {
+    /// The law of material pair `idx` for one contact; updates its history.
+    #[inline(always)]
+    fn force(
+        &self,
+        idx: usize,
+        kin: &ContactKinematics,
+        hist: &mut ContactHistory,
+    ) -> ContactForce {
+        self.laws[idx].force(&self.params[idx], kin, hist)
+    }
+}
+
+impl ChunkStats {
+    /// Book touching pair `slot`: its dashpot, and its overlap as a fraction of the radius.
+    #[inline(always)]
+    fn note(&mut self, f: &ContactForce, overlap_fraction: f64, slot: usize) {
+        self.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
+        if overlap_fraction > self.worst_fraction {
+            self.worst_fraction = overlap_fraction;
+            self.worst_pair = slot as u32;
+        }
+    }
+}
+
+/// The sphere pairs of `span`.
+fn sphere_pairs(
+    w: &PairInputs,
+    c: &mut ContactSet,
+    span: Span,
+    stats: &mut Vec<ChunkStats>,
+) -> (f64, u32, bool) {
+    let (b, s, nm) = (w.bodies, w.spheres, w.n_materials);
+    span.reset_stats(stats, CHUNK);
+    let Span { range, dt } = span;
+    let lo = range.start;
+    let pairs = &c.pairs;
+    c.out[range.clone()]
+        .par_chunks_mut(CHUNK)
+        .zip(c.hist[range.clone()].par_chunks_mut(CHUNK))
+        .zip(c.live[range].par_chunks_mut(CHUNK))
+        .zip(stats.par_iter_mut())
+        .enumerate()
+        .for_each(|(chunk, (((out, hist), live), stats_out))| {
+            let base = lo + chunk * CHUNK;
+            // Kept local and stored once: neighbouring chunks' stats share cache lines.
+            let mut st = ChunkStats::default();
+            for k in 0..out.len() {
+                let (i, j) = pairs[base + k];
+                let (i, j) = (i as usize, j as usize);
+                let (ri, rj) = (s.radius[i], s.radius[j]);
+                let Some(ov) = sphere_sphere(Vec3::from(s.pos[i]), ri, Vec3::from(s.pos[j]), rj)
+                else {
+                    // Not touching: the slot must read as default; it already does
+                    // unless it was live.
+                    if live[k] {
                         out[k] = PairOut::default();
                         hist[k] = ContactHistory::default();
-                        continue;
-                    };
-                    let bi = s.body[si] as usize;
-                    let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
-                    let kin = ContactKinematics {
-                        normal: ov.normal,
-                        depth_m: ov.depth_m,
-                        relative_velocity_m_s: wall.velocity_m_s - vi,
-                        relative_angular_velocity_rad_s: -b.omega[bi],
-                        effective_mass_kg: b.mass[bi],
-                        dt_s: dt,
-                    };
-                    let idx = s.material[si] as usize * nm + wall.material as usize;
-                    let f = laws[idx].force(&params[idx], &kin, &mut hist[k]);
-                    st.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
-                    if ov.depth_m / r > st.worst_fraction {
-                        st.worst_fraction = ov.depth_m / r;
-                        st.worst_pair = (base + k) as u32;
+                        live[k] = false;
                     }
-                    out[k] = PairOut::touching(&f, &ov);
-                }
-                *stats_out = st;
-            });
-        for st in wstats.iter() {
-            if st.worst_fraction > worst.0 {
-                worst = (st.worst_fraction, st.worst_pair, true);
+                    continue;
+                };
+                live[k] = true;
+                let (bi, bj) = (s.body[i] as usize, s.body[j] as usize);
+                let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
+                let vj = b.vel[bj] + b.omega[bj].cross(&(ov.point_m - b.pos[bj]));
+                let (mi, mj) = (b.mass[bi], b.mass[bj]);
+                let kin = ContactKinematics {
+                    normal: ov.normal,
+                    depth_m: ov.depth_m,
+                    relative_velocity_m_s: vj - vi,
+                    relative_angular_velocity_rad_s: b.omega[bj] - b.omega[bi],
+                    effective_mass_kg: mi * mj / (mi + mj),
+                    dt_s: dt,
+                };
+                let idx = s.material[i] as usize * nm + s.material[j] as usize;
+                let f = w.force(idx, &kin, &mut hist[k]);
+                st.note(&f, ov.depth_m / ri.min(rj), base + k);
+                out[k] = PairOut::touching(&f, &ov);
             }
-            dashpots |= st.dashpot;
+            *stats_out = st;
+        });
+    fold_stats(stats)
+}
+
+/// The sphere–wall pairs of `span`, against `walls`.
+fn wall_pairs(
+    w: &PairInputs,
+    walls: &[crate::Wall],
+    c: &mut ContactSet,
+    span: Span,
+    stats: &mut Vec<ChunkStats>,
+) -> (f64, u32, bool) {
+    let (b, s, nm) = (w.bodies, w.spheres, w.n_materials);
+    span.reset_stats(stats, WALL_CHUNK);
+    let Span { range, dt } = span;
+    let lo = range.start;
+    let wall_pairs = &c.wall_pairs;
+    c.wall_out[range.clone()]
+        .par_chunks_mut(WALL_CHUNK)
+        .zip(c.wall_hist[range].par_chunks_mut(WALL_CHUNK))
+        .zip(stats.par_iter_mut())
+        .enumerate()
+        .for_each(|(chunk, ((out, hist), stats_out))| {
+            let base = lo + chunk * WALL_CHUNK;
+            let mut st = ChunkStats::default();
+            for k in 0..out.len() {
+                let (si, wi) = wall_pairs[base + k];
+                let (si, wi) = (si as usize, wi as usize);
+                let wall = &walls[wi];
+                let r = s.radius[si];
+                let Some(ov) = wall.geometry.overlap(Vec3::from(s.pos[si]), r) else {
+                    out[k] = PairOut::default();
+                    hist[k] = ContactHistory::default();
+                    continue;
+                };
+                let bi = s.body[si] as usize;
+                let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
+                let kin = ContactKinematics {
+                    normal: ov.normal,
+                    depth_m: ov.depth_m,
+                    relative_velocity_m_s: wall.velocity_m_s - vi,
+                    relative_angular_velocity_rad_s: -b.omega[bi],
+                    effective_mass_kg: b.mass[bi],
+                    dt_s: dt,
+                };
+                let idx = s.material[si] as usize * nm + wall.material as usize;
+                let f = w.force(idx, &kin, &mut hist[k]);
+                st.note(&f, ov.depth_m / r, base + k);
+                out[k] = PairOut::touching(&f, &ov);
+            }
+            *stats_out = st;
+        });
+    fold_stats(stats)
+}
+
+impl World {
+    /// Forces of the candidate pairs this step: all of them on an `outer` step, else (between
+    /// the outer steps of a multi-rate world) only those between fast bodies; the slow
+    /// contacts' last results stand.
+    pub(crate) fn compute_contact_forces(&mut self, outer: bool) -> Result<(), SolverError> {
+        let dt = self.dt_s;
+        let slow_dt = self.multirate.map_or(dt, |m| m.slow_dt_s(dt));
+        let inputs = PairInputs {
+            bodies: &self.bodies,
+            spheres: &self.spheres,
+            params: &self.pair_params,
+            laws: &self.laws,
+            n_materials: self.materials.len(),
+        };
+        let c = &mut self.contacts;
+        c.ensure_live();
+        let (n, n_fast) = (c.pairs.len(), c.n_fast.min(c.pairs.len()));
+        let (nw, nw_fast) = (c.wall_pairs.len(), c.n_fast_wall.min(c.wall_pairs.len()));
+        let scratch = &mut self.scratch;
+        let mut worst = (0.0, 0u32, false);
+        let mut dashpots = false;
+        let mut take = |r: (f64, u32, bool), wall: bool| {
+            if r.0 > worst.0 {
+                worst = (r.0, r.1, wall);
+            }
+            r.2
+        };
+        let (pair_stats, wall_stats) = (&mut scratch.chunk_stats, &mut scratch.wall_chunk_stats);
+        let fast = Span {
+            range: 0..n_fast,
+            dt,
+        };
+        dashpots |= take(sphere_pairs(&inputs, c, fast, pair_stats), false);
+        let fast = Span {
+            range: 0..nw_fast,
+            dt,
+        };
+        dashpots |= take(wall_pairs(&inputs, &self.walls, c, fast, wall_stats), true);
+        if outer && (n_fast < n || nw_fast < nw) {
+            let slow = Span {
+                range: n_fast..n,
+                dt: slow_dt,
+            };
+            let slow = take(sphere_pairs(&inputs, c, slow, pair_stats), false);
+            let slow_walls = Span {
+                range: nw_fast..nw,
+                dt: slow_dt,
+            };
+            let slow = slow
+                | take(
+                    wall_pairs(&inputs, &self.walls, c, slow_walls, wall_stats),
+                    true,
+                );
+            scratch.slow_dashpots = slow;
+        } else if outer {
+            scratch.slow_dashpots = false;
         }
+        // The slow contacts' dashpot forces act until they are evaluated again.
+        dashpots |= scratch.slow_dashpots;
+        let (s, c) = (&self.spheres, &self.contacts);
 
         self.scratch.dashpots = dashpots;
 

@@ -13,7 +13,7 @@ use ballast_core::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::timestep::{body_critical_time_step, largest_pair_stiffness};
+use crate::timestep::body_critical_time_step;
 use crate::{SolverError, World};
 
 /// Bonds per parallel work item.
@@ -124,6 +124,7 @@ impl World {
         parameters: BondParameters,
     ) -> Result<usize, SolverError> {
         parameters.validate().map_err(SolverError::Setup)?;
+        self.refuse_bonds_if_multirate()?;
         self.update_sphere_positions();
         self.push_bond(sphere_i, sphere_j, parameters)?;
         self.lower_critical_time_step_for_bonds();
@@ -139,6 +140,7 @@ impl World {
         parameters: BondParameters,
     ) -> Result<usize, SolverError> {
         parameters.validate().map_err(SolverError::Setup)?;
+        self.refuse_bonds_if_multirate()?;
         self.update_sphere_positions();
         let first = self.bonds.bonds.len();
         for &(i, j) in pairs {
@@ -149,6 +151,17 @@ impl World {
         }
         self.lower_critical_time_step_for_bonds();
         Ok(first)
+    }
+
+    /// Bonds and multi-rate stepping do not mix (a bond's stiffness is always there).
+    fn refuse_bonds_if_multirate(&self) -> Result<(), SolverError> {
+        match self.multirate {
+            Some(_) => Err(SolverError::Setup(
+                "bonds cannot be made in a multi-rate world (clear it with set_multirate(_, 1) first)"
+                    .into(),
+            )),
+            None => Ok(()),
+        }
     }
 
     /// Add one bond (sphere positions up to date, parameters checked).
@@ -208,16 +221,7 @@ impl World {
                 k_r[b] += kr;
             }
         }
-        let mut used = vec![false; self.materials.len()];
-        for &m in &self.bodies.material {
-            used[m as usize] = true;
-        }
-        for w in &self.walls {
-            used[w.material as usize] = true;
-        }
-        let kmax: Vec<(f64, f64)> = (0..self.materials.len())
-            .map(|m| largest_pair_stiffness(&self.materials, &used, m))
-            .collect();
+        let kmax = self.largest_pair_stiffnesses();
         for b in 0..nb {
             if k_t[b] > 0.0 {
                 let (k, zeta) = kmax[self.bodies.material[b] as usize];

@@ -40,6 +40,7 @@ pub struct WorldState {
     bonds: BondSet,
     touching: Vec<((u32, u32), PairOut)>,
     touching_walls: Vec<((u32, u32), PairOut)>,
+    multirate: Option<crate::MultiRate>,
 }
 
 fn touching(keys: &[(u32, u32)], out: &[PairOut]) -> Vec<((u32, u32), PairOut)> {
@@ -50,15 +51,16 @@ fn touching(keys: &[(u32, u32)], out: &[PairOut]) -> Vec<((u32, u32), PairOut)> 
         .collect()
 }
 
-/// Put saved forces back into the slots of the rebuilt lists (both sorted by key).
-fn scatter(
+/// Put saved forces back into the slots of the rebuilt lists (both in the order of `order`).
+fn scatter<O: Ord>(
     saved: &[((u32, u32), PairOut)],
     keys: &[(u32, u32)],
+    order: impl Fn(&(u32, u32)) -> O,
     out: &mut [PairOut],
 ) -> Vec<usize> {
     let mut slots = Vec::with_capacity(saved.len());
     for (key, o) in saved {
-        if let Ok(k) = keys.binary_search(key) {
+        if let Ok(k) = keys.binary_search_by_key(&order(key), &order) {
             out[k] = *o;
             slots.push(k);
         }
@@ -90,6 +92,7 @@ impl World {
             bonds: self.bonds.clone(),
             touching: touching(&self.contacts.pairs, &self.contacts.out),
             touching_walls: touching(&self.contacts.wall_pairs, &self.contacts.wall_out),
+            multirate: self.multirate,
         }
     }
 
@@ -118,16 +121,28 @@ impl World {
             scratch: Scratch::default(),
             bonds: s.bonds,
             applied_is_unbalanced: false,
+            multirate: s.multirate,
         };
         w.contacts.restore_outputs();
         w.update_sphere_positions();
         w.update_contact_lists(true);
         let c = &mut w.contacts;
         c.ensure_live();
-        for k in scatter(&saved, &c.pairs, &mut c.out) {
+        let slow = c.slow_sphere;
+        for k in scatter(
+            &saved,
+            &c.pairs,
+            |p| ContactSet::order_key(slow, p),
+            &mut c.out,
+        ) {
             c.live[k] = true;
         }
-        scatter(&saved_walls, &c.wall_pairs, &mut c.wall_out);
+        scatter(&saved_walls, &c.wall_pairs, |p| *p, &mut c.wall_out);
+        // Whether a standing slow contact carries a dashpot force (saved with its result).
+        let any_damped =
+            |o: &[PairOut]| o.iter().any(|o| o.active && o.damp_force != Vec3::zeros());
+        w.scratch.slow_dashpots = any_damped(&c.out[c.n_fast.min(c.out.len())..])
+            || any_damped(&c.wall_out[c.n_fast_wall.min(c.wall_out.len())..]);
         w
     }
 }

@@ -34,7 +34,7 @@ pub(crate) struct PairOut {
 }
 
 /// Candidate pairs with their history and forces.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct ContactSet {
     /// Sphere pairs (i < j), sorted.
     pub pairs: Vec<(u32, u32)>,
@@ -51,6 +51,13 @@ pub(crate) struct ContactSet {
     pub wall_hist: Vec<ContactHistory>,
     #[serde(skip)]
     pub wall_out: Vec<PairOut>,
+    /// First sphere of the slow bodies of multi-rate stepping (`u32::MAX`: none). Pairs with
+    /// a slow sphere follow all the others: `pairs[..n_fast]` and `pairs[n_fast..]` are each
+    /// sorted ([`ContactSet::order_key`]); sphere–wall pairs of slow spheres are the tail
+    /// `wall_pairs[n_fast_wall..]` (sorted by sphere, they come last anyway).
+    pub slow_sphere: u32,
+    pub n_fast: usize,
+    pub n_fast_wall: usize,
     /// CSR of body → sphere-pair incidences (pair index | SIDE_J).
     pub body_start: Vec<u32>,
     pub body_inc: Vec<u32>,
@@ -59,20 +66,125 @@ pub(crate) struct ContactSet {
     pub body_wall_inc: Vec<u32>,
     #[serde(skip)]
     scratch_hist: Vec<ContactHistory>,
+    #[serde(skip)]
+    scratch_pairs: Vec<(u32, u32)>,
+    #[serde(skip)]
+    scratch_out: Vec<PairOut>,
+}
+
+impl Default for ContactSet {
+    fn default() -> Self {
+        Self {
+            pairs: Vec::new(),
+            hist: Vec::new(),
+            out: Vec::new(),
+            live: Vec::new(),
+            wall_pairs: Vec::new(),
+            wall_hist: Vec::new(),
+            wall_out: Vec::new(),
+            slow_sphere: u32::MAX,
+            n_fast: 0,
+            n_fast_wall: 0,
+            body_start: Vec::new(),
+            body_inc: Vec::new(),
+            body_wall_start: Vec::new(),
+            body_wall_inc: Vec::new(),
+            scratch_hist: Vec::new(),
+            scratch_pairs: Vec::new(),
+            scratch_out: Vec::new(),
+        }
+    }
 }
 
 impl ContactSet {
-    /// Adopt a new sorted candidate list, carrying the history of pairs that persist.
+    /// Adopt a new sorted candidate list, carrying the history of pairs that persist. With
+    /// slow spheres the list is split, fast pairs first, and the slow pairs also keep their
+    /// last result: it acts on the fast bodies until the slow pairs are evaluated again.
+    /// (Without, every pair is fast and the list keeps its order.)
     pub fn adopt_pairs(&mut self, new_pairs: &[(u32, u32)]) {
-        merge_history(&self.pairs, &self.hist, new_pairs, &mut self.scratch_hist);
+        let slow = self.slow_sphere;
+        let key = |p: &(u32, u32)| Self::order_key(slow, p);
+        let split = &mut self.scratch_pairs;
+        split.clear();
+        split.extend(new_pairs.iter().filter(|p| p.1 < slow));
+        let n_fast = split.len();
+        split.extend(new_pairs.iter().filter(|p| p.1 >= slow));
+        let split = &self.scratch_pairs;
+        merge_by_key(
+            &self.pairs,
+            &self.hist,
+            split,
+            key,
+            ContactHistory::default(),
+            &mut self.scratch_hist,
+        );
         std::mem::swap(&mut self.hist, &mut self.scratch_hist);
-        self.pairs.clear();
-        self.pairs.extend_from_slice(new_pairs);
+        let old_fast = self.n_fast.min(self.pairs.len());
+        merge_by_key(
+            &self.pairs[old_fast..],
+            &self.out[old_fast.min(self.out.len())..],
+            &split[n_fast..],
+            key,
+            PairOut::default(),
+            &mut self.scratch_out,
+        );
         self.out.clear();
-        self.out.resize(self.pairs.len(), PairOut::default());
+        self.out.resize(n_fast, PairOut::default());
+        self.out.extend_from_slice(&self.scratch_out);
+        std::mem::swap(&mut self.pairs, &mut self.scratch_pairs);
+        self.n_fast = n_fast;
+        self.refresh_live();
+    }
+
+    /// `live` from `hist` and `out`.
+    fn refresh_live(&mut self) {
         self.live.clear();
-        self.live
-            .extend(self.hist.iter().map(|h| *h != ContactHistory::default()));
+        self.live.extend(
+            self.hist
+                .iter()
+                .zip(&self.out)
+                .map(|(h, o)| *h != ContactHistory::default() || o.active),
+        );
+    }
+
+    /// The order of the pair list: fast pairs (no slow sphere) first, each part sorted.
+    pub fn order_key(slow_sphere: u32, p: &(u32, u32)) -> (bool, u32, u32) {
+        (p.1 >= slow_sphere, p.0, p.1)
+    }
+
+    /// Set the first slow sphere (`u32::MAX`: none) and put the lists in its order, keeping
+    /// every history and result. The incidence lists must be rebuilt after it.
+    pub fn set_slow_sphere(&mut self, slow_sphere: u32) {
+        if slow_sphere == self.slow_sphere {
+            return;
+        }
+        self.out.resize(self.pairs.len(), PairOut::default());
+        let mut e: Vec<((u32, u32), ContactHistory, PairOut)> = self
+            .pairs
+            .iter()
+            .zip(&self.hist)
+            .zip(&self.out)
+            .map(|((p, h), o)| (*p, *h, *o))
+            .collect();
+        e.sort_unstable_by_key(|x| Self::order_key(slow_sphere, &x.0));
+        self.slow_sphere = slow_sphere;
+        self.n_fast = e.partition_point(|x| x.0 .1 < slow_sphere);
+        self.pairs = e.iter().map(|x| x.0).collect();
+        self.hist = e.iter().map(|x| x.1).collect();
+        self.out = e.iter().map(|x| x.2).collect();
+        self.refresh_live();
+        self.n_fast_wall = self.wall_pairs.partition_point(|&(s, _)| s < slow_sphere);
+    }
+
+    /// After the body pass of an outer step: the slow contacts' slip energy has been booked
+    /// by both bodies; it must not be booked again while their results stand.
+    pub fn slip_booked(&mut self) {
+        let n_fast = self.n_fast.min(self.out.len());
+        for (o, &live) in self.out[n_fast..].iter_mut().zip(&self.live[n_fast..]) {
+            if live {
+                o.friction = 0.0;
+            }
+        }
     }
 
     /// Make `out` and `live` match `pairs` (after a restore that did not set them).
@@ -116,10 +228,22 @@ impl ContactSet {
             &mut self.scratch_hist,
         );
         std::mem::swap(&mut self.wall_hist, &mut self.scratch_hist);
-        self.wall_pairs = new_pairs;
+        // Slow spheres' wall contacts keep acting until they are evaluated again.
+        let n_fast = new_pairs.partition_point(|&(s, _)| s < self.slow_sphere);
+        let old_fast = self.n_fast_wall.min(self.wall_pairs.len());
+        merge_by_key(
+            &self.wall_pairs[old_fast..],
+            &self.wall_out[old_fast.min(self.wall_out.len())..],
+            &new_pairs[n_fast..],
+            |p: &(u32, u32)| *p,
+            PairOut::default(),
+            &mut self.scratch_out,
+        );
         self.wall_out.clear();
-        self.wall_out
-            .resize(self.wall_pairs.len(), PairOut::default());
+        self.wall_out.resize(n_fast, PairOut::default());
+        self.wall_out.extend_from_slice(&self.scratch_out);
+        self.wall_pairs = new_pairs;
+        self.n_fast_wall = n_fast;
     }
 
     /// Rebuild both incidence lists from the pair lists.
@@ -179,17 +303,31 @@ fn merge_history<K: Ord + Copy>(
     new: &[K],
     out: &mut Vec<ContactHistory>,
 ) {
+    merge_by_key(old, old_hist, new, |k| *k, ContactHistory::default(), out);
+}
+
+/// Carry the values of `old` entries into the order of `new` entries, both sorted by `key`;
+/// entries not in `old` get `fresh` (so does an old entry past the end of `old_values`).
+fn merge_by_key<E: Copy, O: Ord, V: Copy>(
+    old: &[E],
+    old_values: &[V],
+    new: &[E],
+    key: impl Fn(&E) -> O,
+    fresh: V,
+    out: &mut Vec<V>,
+) {
     out.clear();
     out.reserve(new.len());
     let mut o = 0;
-    for key in new {
-        while o < old.len() && old[o] < *key {
+    for e in new {
+        let k = key(e);
+        while o < old.len() && key(&old[o]) < k {
             o += 1;
         }
-        if o < old.len() && old[o] == *key {
-            out.push(old_hist[o]);
+        if o < old.len() && o < old_values.len() && key(&old[o]) == k {
+            out.push(old_values[o]);
         } else {
-            out.push(ContactHistory::default());
+            out.push(fresh);
         }
     }
 }

@@ -134,7 +134,8 @@ pub(crate) fn turn_by(q: &mut Quat, phi: Vec3) {
 }
 
 /// One free-rotation drift of `dt` by the symmetric splitting.
-#[inline]
+// Always inlined: as a call it passes the orientation and momentum through memory.
+#[inline(always)]
 pub(crate) fn free_rotation(q: &mut Quat, lb: &mut Vec3, inertia: &Vec3, dt: f64) {
     let h = 0.5 * dt;
     let (h0, h1, d2) = (h / inertia.x, h / inertia.y, dt / inertia.z);
@@ -274,32 +275,48 @@ fn advance(
 impl World {
     /// Sum each body's contact load and advance it, in one sweep over the bodies (steps
     /// without bonds: nothing else adds to a body's force between the two).
-    pub(crate) fn accumulate_and_integrate(&mut self) -> Result<(), SolverError> {
+    /// Between the outer steps of a multi-rate world (`outer` false) only the fast bodies.
+    pub(crate) fn accumulate_and_integrate(&mut self, outer: bool) -> Result<(), SolverError> {
+        let n = self.bodies.len();
+        let (active, first_slow) = match self.multirate {
+            Some(mr) if outer => (n, mr.first_slow_body as usize),
+            Some(mr) => (mr.first_slow_body as usize, n),
+            None => (n, n),
+        };
         if self.scratch.dashpots {
-            self.body_pass::<true, true>()
+            self.body_pass::<true, true>(active, first_slow)
         } else {
-            self.body_pass::<true, false>()
+            self.body_pass::<true, false>(active, first_slow)
         }
     }
 
     /// Advance every body under `bodies.force`/`torque` as summed by `accumulate_forces` (and
     /// added to by bonds).
     pub(crate) fn integrate(&mut self) -> Result<(), SolverError> {
+        let n = self.bodies.len();
         if self.scratch.dashpots {
-            self.body_pass::<false, true>()
+            self.body_pass::<false, true>(n, n)
         } else {
-            self.body_pass::<false, false>()
+            self.body_pass::<false, false>(n, n)
         }
     }
 
     /// The body pass. `SUM_LOADS`: sum each body's load here (and store it in
     /// `bodies.force`/`torque`) instead of reading it from there. `DASHPOTS`: some contact
-    /// carried a dashpot force this step, so their work is booked.
+    /// carried a dashpot force this step, so their work is booked. Bodies `..active` are
+    /// advanced, those from `first_slow` on by the slow step of a multi-rate world.
     fn body_pass<const SUM_LOADS: bool, const DASHPOTS: bool>(
         &mut self,
+        active: usize,
+        first_slow: usize,
     ) -> Result<(), SolverError> {
         let motion = Motion {
             dt: self.dt_s,
+            alpha: self.local_damping,
+            domain: self.domain_m,
+        };
+        let slow_motion = Motion {
+            dt: self.multirate.map_or(self.dt_s, |m| m.slow_dt_s(self.dt_s)),
             alpha: self.local_damping,
             domain: self.domain_m,
         };
@@ -313,18 +330,18 @@ impl World {
         let b = &mut self.bodies;
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(chunk_len), BodyChunk::default());
+        sums.resize(active.div_ceil(chunk_len), BodyChunk::default());
         let damp = &self.scratch.damp;
         let (mass, inertia, iso, fixed) = (&b.mass, &b.inertia, &b.isotropic, &b.fixed);
         (
-            b.pos.par_chunks_mut(chunk_len),
-            b.vel.par_chunks_mut(chunk_len),
-            b.omega.par_chunks_mut(chunk_len),
-            b.q_wp.par_chunks_mut(chunk_len),
-            b.force.par_chunks_mut(chunk_len),
-            b.torque.par_chunks_mut(chunk_len),
-            b.applied_force.par_chunks_mut(chunk_len),
-            b.applied_torque.par_chunks_mut(chunk_len),
+            b.pos[..active].par_chunks_mut(chunk_len),
+            b.vel[..active].par_chunks_mut(chunk_len),
+            b.omega[..active].par_chunks_mut(chunk_len),
+            b.q_wp[..active].par_chunks_mut(chunk_len),
+            b.force[..active].par_chunks_mut(chunk_len),
+            b.torque[..active].par_chunks_mut(chunk_len),
+            b.applied_force[..active].par_chunks_mut(chunk_len),
+            b.applied_torque[..active].par_chunks_mut(chunk_len),
             sums.par_iter_mut(),
         )
             .into_par_iter()
@@ -353,7 +370,11 @@ impl World {
                         applied_t: &mut at[i],
                     };
                     let d = advance(
-                        &motion,
+                        if k < first_slow {
+                            &motion
+                        } else {
+                            &slow_motion
+                        },
                         state,
                         mass[k],
                         &inertia[k],

@@ -11,6 +11,8 @@
 //! - [`EnergyLedger`]: kinetic, rotational, strain, gravity, dissipated and boundary work.
 //! - [`scene`]: the generic TOML scene of `shear simulate`.
 //! - [`World::save_state`] / [`World::from_state`]: a [`WorldState`] for bit-identical restarts.
+//! - [`World::set_multirate`]: light, soft bodies (fines) advanced every few steps
+//!   ([`multirate`]).
 //!
 //! Physics: translation by Newton's law with gravity; rotation of clumps by Euler's equations in
 //! the principal frame, integrated by the symplectic splitting of Dullweber, Leimkuhler &
@@ -28,6 +30,7 @@ mod contacts;
 mod energy;
 mod error;
 mod integrate;
+pub mod multirate;
 pub mod scene;
 mod snapshot;
 pub mod timestep;
@@ -39,5 +42,6 @@ pub use bonds::{Bond, BondRecord, BondSet};
 pub use checkpoint::WorldState;
 pub use energy::EnergyLedger;
 pub use error::SolverError;
+pub use multirate::MultiRate;
 pub use walls::{Wall, WallDef};
 pub use world::{World, WorldBuilder};

@@ -146,6 +146,7 @@ impl WorldBuilder {
             scratch: Scratch::default(),
             bonds: BondSet::default(),
             applied_is_unbalanced: false,
+            multirate: None,
         };
         world.update_sphere_positions();
         world.update_contact_lists(true);
@@ -191,6 +192,8 @@ pub(crate) struct Scratch {
     pub damp: Vec<(Vec3, Vec3)>,
     /// Some contact carried a dashpot force this step.
     pub dashpots: bool,
+    /// Some slow contact of a multi-rate world carried one at its last evaluation.
+    pub slow_dashpots: bool,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -233,6 +236,8 @@ pub struct World {
     /// The last step had no local damping, so it did not store `bodies.applied_*`: the applied
     /// load is `bodies.force`/`torque`.
     pub(crate) applied_is_unbalanced: bool,
+    /// Multi-rate stepping ([`crate::multirate`]), if set.
+    pub(crate) multirate: Option<crate::MultiRate>,
 }
 
 /// Spheres per parallel work item of the centre update.
@@ -248,12 +253,32 @@ impl World {
                 critical_s: self.critical_dt_s,
             });
         }
-        self.update_sphere_positions();
+        let outer = match self.multirate {
+            Some(mr) => {
+                if mr.slow_dt_s(self.dt_s) > mr.slow_critical_dt_s {
+                    return Err(SolverError::TimeStepTooLarge {
+                        requested_s: mr.slow_dt_s(self.dt_s),
+                        critical_s: mr.slow_critical_dt_s,
+                    });
+                }
+                mr.is_outer(self.step)
+            }
+            None => true,
+        };
+        // Between outer steps the slow bodies do not move: their sphere centres stand.
+        let moving = match self.multirate {
+            Some(mr) if !outer => mr.first_slow_sphere as usize,
+            _ => self.spheres.len(),
+        };
+        self.update_sphere_positions_of(moving);
         self.update_contact_lists(false);
-        self.compute_contact_forces()?;
+        self.compute_contact_forces(outer)?;
         self.sum_wall_forces();
         if self.bonds.is_empty() {
-            self.accumulate_and_integrate()?;
+            self.accumulate_and_integrate(outer)?;
+            if outer && self.multirate.is_some() {
+                self.contacts.slip_booked();
+            }
         } else {
             // Bonds add to the summed loads before any body moves.
             self.accumulate_forces();
@@ -277,6 +302,17 @@ impl World {
         Ok(())
     }
 
+    /// Number of spheres touching wall `wall` at the last step (what the servo's gain bound
+    /// needs; cheaper than a contact snapshot).
+    pub fn wall_contact_count(&self, wall: usize) -> usize {
+        let c = &self.contacts;
+        c.wall_pairs
+            .iter()
+            .zip(&c.wall_out)
+            .filter(|((_, w), o)| o.active && *w as usize == wall)
+            .count()
+    }
+
     /// Number of candidate sphere pairs in the neighbour list.
     pub fn candidate_pairs(&self) -> usize {
         self.contacts.pairs.len()
@@ -295,11 +331,16 @@ impl World {
 
     /// World centres of the spheres from the bodies' state.
     pub(crate) fn update_sphere_positions(&mut self) {
+        self.update_sphere_positions_of(self.spheres.len());
+    }
+
+    /// World centres of spheres `..n` from the bodies' state.
+    fn update_sphere_positions_of(&mut self, n: usize) {
         use rayon::prelude::*;
         let b = &self.bodies;
         let s = &mut self.spheres;
         let (body, offset) = (&s.body, &s.offset);
-        s.pos
+        s.pos[..n]
             .par_chunks_mut(SPHERE_CHUNK)
             .enumerate()
             .for_each(|(chunk, pos)| {
@@ -402,8 +443,14 @@ impl World {
         let (mut kin, mut rot, mut grav) = (0.0, 0.0, 0.0);
         // Everything at the time of the last force evaluation, t_n: positions x_n = x_{n+1} − v Δt,
         // velocities v_n = v_{n+1/2} − F_n Δt/(2m), so strain, gravity and motion agree in time.
-        let dt = if self.step > 0 { self.dt_s } else { 0.0 };
+        let dt_fast = if self.step > 0 { self.dt_s } else { 0.0 };
+        // Slow bodies of a multi-rate world: at the time of their last evaluation.
+        let (first_slow, dt_slow) = match self.multirate {
+            Some(mr) => (mr.first_slow_body as usize, mr.slow_dt_s(dt_fast)),
+            None => (b.len(), dt_fast),
+        };
         for k in 0..b.len() {
+            let dt = if k < first_slow { dt_fast } else { dt_slow };
             let m = b.mass[k];
             let (v, x) = (b.vel[k], b.pos[k] - b.vel[k] * dt);
             let v = if b.fixed[k] {

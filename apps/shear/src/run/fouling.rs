@@ -69,6 +69,7 @@ fn apply_model(
                     seed: scene.specimen.seed,
                     placement_radius_factor: 1.0,
                     coating: false,
+                    step_ratio: 0,
                     coal: None,
                     clay: None,
                 });

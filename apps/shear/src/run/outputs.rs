@@ -79,6 +79,9 @@ pub struct Summary {
     /// VCI of the fines placed, or the VCI the reduced friction stands for, %.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vci_percent: Option<f64>,
+    /// Test steps per step of the fines (multi-rate stepping; 1: every step), with fines.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines_step_ratio: Option<u32>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
     /// Geogrid bonds broken during the test.

@@ -51,6 +51,12 @@ pub struct FoulingSection {
     /// fines coat the rock surfaces, its Table 2's friction of the fouled assembly).
     #[serde(default)]
     pub coating: bool,
+    /// Fines advanced once every this many test steps, by that many steps at once
+    /// (multi-rate stepping, `ballast_solver::multirate`): 0 (default) takes the largest
+    /// ratio whose step stays within `test.safety_factor` of the fines' own critical step
+    /// (10 for coal in the Wollongong box); 1 advances them every step like the ballast.
+    #[serde(default)]
+    pub step_ratio: u32,
     /// Coal fines: overrides of the preset.
     #[serde(default)]
     pub coal: Option<FinesMaterialSection>,
@@ -83,6 +89,8 @@ pub struct FinesSetup {
     pub vci_percent: f64,
     /// The preset with the scene's values.
     pub preset: FinesPreset,
+    /// `step_ratio` of the section (0: automatic).
+    pub step_ratio: u32,
 }
 
 impl FoulingSection {
@@ -216,6 +224,7 @@ impl FoulingSection {
             options,
             vci_percent,
             preset,
+            step_ratio: self.step_ratio,
         }))
     }
 }
