@@ -167,11 +167,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
                 eprintln!("warning: {w}");
             }
             eprintln!(
-                "specimen: {} particles, porosity {:.3} (target {}), {} steps, {:.1} s",
+                "specimen: {} particles, porosity {:.3} (target {}), {} steps (fastest particle while growing {:.1} m/s), {:.1} s",
                 prep.specimen.particles.len(),
                 prep.specimen.porosity,
                 scene.specimen.porosity,
                 prep.steps,
+                prep.growth_max_speed_m_s,
                 started.elapsed().as_secs_f64()
             );
             prep.specimen

@@ -8,7 +8,8 @@
 //!    sphere's volume (or stays a sphere with `shape = "spheres"`). All particles are shrunk by
 //!    one factor f so that their bounding spheres fill a quarter of the box, and placed at
 //!    random without overlap (random sequential addition, largest first).
-//! 3. The particles grow to full size in stages with the plate fixed at H, under gravity, with
+//! 3. The particles grow to full size in 25 stages of 20 small increments (a stage grown at
+//!    once throws particles apart) with the plate fixed at H, under gravity, with
 //!    friction `packing_friction` and local damping 0.7, then cycle until the packing is in
 //!    equilibrium (PFC's mean unbalanced-force ratio below 1 %, every particle slower than
 //!    1 cm/s).
@@ -65,6 +66,9 @@ pub struct Preparation {
     pub steps: u64,
     /// Set when the target porosity was not reached (the densest packing reached is kept).
     pub warning: Option<String>,
+    /// Speed of the fastest particle at the end of any growth stage, m/s: how gently the
+    /// particles grew (fast ones are kicked apart, and through a fixed geogrid).
+    pub growth_max_speed_m_s: f64,
 }
 
 /// Growth of the particles' spheres: full radii and offsets, and the common start scale.
@@ -167,6 +171,9 @@ pub fn random_placement_avoiding(
 
 /// Fraction of the box the shrunk bounding spheres fill at placement.
 const PLACEMENT_FILL: f64 = 0.25;
+
+/// Radius increments per growth stage (each followed by 400 / GROWTH_INCREMENTS steps).
+const GROWTH_INCREMENTS: u64 = 20;
 
 /// Prepare the specimen of `scene`. `progress(stage, fraction)` is called now and then and
 /// stops the preparation when it returns false.
@@ -321,16 +328,25 @@ pub fn prepare(
     };
     let dt = world.dt_s;
     // Each stage grows radii by ~2 %; a stage lasts a few times the time a pressure wave needs
-    // to cross the box, so the packing relaxes between stages.
+    // to cross the box, so the packing relaxes between stages. Within a stage the radii grow
+    // in GROWTH_INCREMENTS small steps: grown at once, a stage overlaps neighbours by a
+    // fraction of a millimetre and kicks them apart at ~20 m/s (50–100 m/s with seed 003's
+    // stiffer ballast, through a fixed geogrid's 2 mm rib spheres); in increments the
+    // particles move at about the growth speed of the largest surfaces, ~2 m/s.
     let stages = 25u64;
     let stage_steps = 400u64;
+    let mut growth_max_speed_m_s: f64 = 0.0;
     for k in 1..=stages {
-        growth.apply(&mut world, k as f64 / stages as f64);
-        for _ in 0..stage_steps {
-            world
-                .step()
-                .map_err(|e| format!("preparation (growth): {e}"))?;
+        for j in 1..=GROWTH_INCREMENTS {
+            let t = ((k - 1) as f64 + j as f64 / GROWTH_INCREMENTS as f64) / stages as f64;
+            growth.apply(&mut world, t);
+            for _ in 0..stage_steps / GROWTH_INCREMENTS {
+                world
+                    .step()
+                    .map_err(|e| format!("preparation (growth): {e}"))?;
+            }
         }
+        growth_max_speed_m_s = growth_max_speed_m_s.max(max_speed(&world));
         if !progress("growing particles", k as f64 / stages as f64) {
             return Err("stopped".into());
         }
@@ -413,6 +429,7 @@ pub fn prepare(
         specimen,
         steps: world.step,
         warning,
+        growth_max_speed_m_s,
     })
 }
 
