@@ -534,6 +534,8 @@ fn shear_loop(
         max_dilation_percent: dil,
         peak_stress_ratio: ratio,
         porosity: 1.0 - specimen.solid_volume_m3() / (bx.length_m * bx.width_m * h),
+        porosity_sphere_union: 1.0
+            - specimen.sphere_union_volume_m3() / (bx.length_m * bx.width_m * h),
         clumps,
         spheres,
         steps,

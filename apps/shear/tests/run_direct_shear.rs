@@ -49,6 +49,14 @@ fn run_writes_curve_summary_and_states() {
         assert!(s.get(k).is_some(), "summary.json lacks {k}");
     }
     assert!((s["normal_stress_kpa"].as_f64().unwrap() - 51.0).abs() < 1e-9);
+    // The sphere unions fill less than the rocks: their solid fraction over the true one is
+    // the volume-weighted coverage of the templates, 0.808–0.897 for ballast9.
+    let (n, n_union) = (
+        s["porosity"].as_f64().unwrap(),
+        s["porosity_sphere_union"].as_f64().unwrap(),
+    );
+    let coverage = (1.0 - n_union) / (1.0 - n);
+    assert!((0.808..0.897).contains(&coverage), "{n} {n_union}");
     for label in ["strain_00pct", "end"] {
         let d = out.join("states").join(label);
         for f in ["bodies.csv", "contacts.csv", "state.json"] {

@@ -75,6 +75,24 @@ impl Specimen {
             .sum()
     }
 
+    /// Volume of the particles' sphere unions, m³ (overlaps counted once): what the DEM
+    /// particles occupy, and what a porosity from pebble volumes counts. Below
+    /// [`Specimen::solid_volume_m3`] by the templates' volume coverage.
+    pub fn sphere_union_volume_m3(&self) -> f64 {
+        let union: Vec<f64> = self
+            .templates
+            .iter()
+            .map(|t| t.union_mass_properties(160).volume_m3)
+            .collect();
+        self.particles
+            .iter()
+            .map(|p| match p.template {
+                Some(t) => union[t] * p.scale.powi(3),
+                None => 4.0 / 3.0 * std::f64::consts::PI * p.scale.powi(3),
+            })
+            .sum()
+    }
+
     /// Body definitions (material 0), scaled templates shared between equal sizes.
     pub fn body_defs(&self) -> Vec<BodyDef> {
         self.particles
@@ -169,4 +187,39 @@ pub fn specimen_from_world(world: &World, previous: &Specimen, plate_z_m: f64) -
     s.plate_z_m = plate_z_m;
     s.porosity = 1.0 - s.solid_volume_m3() / (s.length_m * s.width_m * plate_z_m);
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two spheres of radius 1 m touching at one point: the union is their two volumes, which
+    /// is what the union volume must count, whatever true volume the template gives.
+    #[test]
+    fn sphere_union_volume_counts_the_spheres_not_the_true_volume() {
+        let mut t =
+            ClumpTemplate::from_spheres("pair", &[([-1.0, 0.0, 0.0], 1.0), ([1.0, 0.0, 0.0], 1.0)]);
+        t.volume_m3 = Some(10.0);
+        let particle = |template, scale| SpecimenParticle {
+            template,
+            scale,
+            position_m: [0.0; 3],
+            orientation: [1.0, 0.0, 0.0, 0.0],
+        };
+        let s = Specimen {
+            length_m: 1.0,
+            width_m: 1.0,
+            height_m: 1.0,
+            plate_z_m: 1.0,
+            porosity: 0.0,
+            templates: vec![t],
+            particles: vec![particle(Some(0), 0.5), particle(None, 0.25)],
+            geogrid_positions_m: None,
+        };
+        let ball = 4.0 / 3.0 * std::f64::consts::PI;
+        let union = 2.0 * ball * 0.125 + ball * 0.25f64.powi(3);
+        assert!((s.sphere_union_volume_m3() - union).abs() < 1e-3 * union);
+        let solid = 10.0 * 0.125 + ball * 0.25f64.powi(3);
+        assert!((s.solid_volume_m3() - solid).abs() < 1e-12);
+    }
 }

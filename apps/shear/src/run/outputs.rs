@@ -47,6 +47,9 @@ pub struct Summary {
     pub peak_stress_ratio: f64,
     /// Porosity of the specimen at the start of shearing.
     pub porosity: f64,
+    /// The same with the clumps' sphere-union volumes instead of the templates' true volumes
+    /// (what the DEM particles occupy; a porosity from pebble volumes).
+    pub porosity_sphere_union: f64,
     /// Bodies.
     pub clumps: usize,
     /// Spheres of all bodies.
