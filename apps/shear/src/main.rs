@@ -23,7 +23,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a lab test (direct shear); with no scene, the built-in quick test (about 70 s on 2 cores).
+    /// Run a lab test (direct shear); with no scene, the built-in quick test (40–70 s on 2 cores).
     Run(run::RunArgs),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
