@@ -330,9 +330,10 @@ pub fn prepare(
     // Each stage grows radii by ~2 %; a stage lasts a few times the time a pressure wave needs
     // to cross the box, so the packing relaxes between stages. Within a stage the radii grow
     // in GROWTH_INCREMENTS small steps: grown at once, a stage overlaps neighbours by a
-    // fraction of a millimetre and kicks them apart at ~20 m/s (50–100 m/s with seed 003's
+    // fraction of a millimetre and kicks them apart at 12–21 m/s (37–113 m/s with seed 003's
     // stiffer ballast, through a fixed geogrid's 2 mm rib spheres); in increments the
-    // particles move at about the growth speed of the largest surfaces, ~2 m/s.
+    // particles move at about the growth speed of the largest surfaces, ~2 m/s, until the
+    // last stages jam in the closed box.
     let stages = 25u64;
     let stage_steps = 400u64;
     let mut growth_max_speed_m_s: f64 = 0.0;
