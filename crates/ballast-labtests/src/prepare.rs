@@ -405,12 +405,16 @@ pub fn prepare(
                 }
             }
         }
+        // Read before the plate is stopped: how far from rest the packing still is.
+        let plate_speed = world.walls[idx.plate].velocity_m_s.z.abs();
         idx.set_plate_velocity(&mut world, 0.0);
         world.local_damping = damping;
         if !at_rest {
             warning = Some(format!(
-                "pre-compaction at specimen.precompaction_stress_pa = {} did not come to rest in {compact_max} steps",
-                sp.precompaction_stress_pa
+                "pre-compaction at specimen.precompaction_stress_pa = {} did not come to rest in {compact_max} steps (plate still moving at {plate_speed:.2e} m/s, fastest particle {:.2e} m/s, unbalanced force ratio {:.1e})",
+                sp.precompaction_stress_pa,
+                max_speed(&world),
+                world.unbalanced_force_ratio()
             ));
         }
     }
