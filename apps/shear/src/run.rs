@@ -275,6 +275,7 @@ pub struct ShearProgress {
     wall_seconds_before: f64,
     fouling: Option<fouling::FoulingReport>,
     geogrid_max_strain_percent: Option<f64>,
+    consolidation_creep_m_s: f64,
 }
 
 /// Fines placed for the run (shared by the rate check) and what the summary says of them.
@@ -345,13 +346,22 @@ fn shear(
         bar.finish();
         r?
     };
+    let creep = test.consolidation_creep_m_s;
     eprintln!(
-        "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}, {:.0} s",
+        "consolidated under {:.1} kPa in {steps} steps: porosity {:.3}, unbalanced force ratio {:.1e}, plate creep {creep:.1e} m/s, {:.0} s",
         scene.test.normal_stress_pa * 1e-3,
         test.porosity(),
         test.world.unbalanced_force_ratio(),
         stage.elapsed().as_secs_f64()
     );
+    if creep.abs() > 0.01 * test.shear_velocity_m_s {
+        eprintln!(
+            "warning: the specimen still {} under σn at {:.1e} m/s, {:.1} % of the shear velocity: it keeps doing so while it is sheared, and a slower test gives it more time to (a loose specimen creeps; see docs/direct-shear.md, rate check)",
+            if creep > 0.0 { "compacts" } else { "swells" },
+            creep.abs(),
+            100.0 * creep.abs() / test.shear_velocity_m_s
+        );
+    }
     if test.fines.is_some() {
         let r = test.fines_step_ratio();
         eprintln!(
@@ -385,6 +395,7 @@ fn shear(
         wall_seconds_before: 0.0,
         fouling: add.report.clone(),
         geogrid_max_strain_percent: None,
+        consolidation_creep_m_s: creep,
     };
     shear_loop(scene, specimen, out, stop, started, opts, test, progress)
 }
@@ -542,6 +553,7 @@ fn shear_loop(
         time_step_s: test.world.dt_s,
         wall_seconds: pr.wall_seconds_before + started.elapsed().as_secs_f64(),
         inertial_number: inertial,
+        consolidation_creep_m_s: pr.consolidation_creep_m_s,
         normal_stress_kpa: scene.test.normal_stress_pa * 1e-3,
         shape: label.into(),
         shear_velocity_m_s: test.shear_velocity_m_s,

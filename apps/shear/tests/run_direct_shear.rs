@@ -44,6 +44,7 @@ fn run_writes_curve_summary_and_states() {
         "time_step_s",
         "wall_seconds",
         "inertial_number",
+        "consolidation_creep_m_s",
         "normal_stress_kpa",
     ] {
         assert!(s.get(k).is_some(), "summary.json lacks {k}");

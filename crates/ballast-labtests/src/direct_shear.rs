@@ -44,6 +44,9 @@ pub struct DirectShearTest {
     pub fines: Option<FinesInWorld>,
     /// The geogrid, when there is one.
     pub geogrid: Option<GridInWorld>,
+    /// Mean descent speed of the plate over the last 1000–2000 steps of the consolidation,
+    /// m/s (positive: the specimen still compacts under σn). 0 before consolidating.
+    pub consolidation_creep_m_s: f64,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,
@@ -205,6 +208,7 @@ impl DirectShearTest {
             ballast_bodies,
             fines: fines_in,
             geogrid,
+            consolidation_creep_m_s: 0.0,
             contacts: 0,
             upper_weight_n: 0.0,
             steps: 0,
@@ -276,7 +280,10 @@ impl DirectShearTest {
     /// their mean speed below 1 % of the shear velocity (the ratio alone is ruled by the
     /// ballast's forces and passes while fines still fall through the voids). Fines placed
     /// smaller are first grown to full size ([`FinesInWorld::grow`], steps not counted in
-    /// `max_steps`). The plate height then becomes the reference of the vertical displacement.
+    /// `max_steps`). The plate height then becomes the reference of the vertical displacement,
+    /// and [`DirectShearTest::consolidation_creep_m_s`] says how fast the plate still
+    /// descended at the end: a loose specimen that reaches the step cap keeps compacting
+    /// while it is sheared, and a slower test gives it more time to (docs/direct-shear.md).
     /// Returns the steps taken.
     pub fn consolidate(&mut self, max_steps: u64) -> Result<u64, String> {
         self.consolidate_with_progress(max_steps, &mut |_, _| {})
@@ -297,9 +304,16 @@ impl DirectShearTest {
         let slow = 0.01 * self.shear_velocity_m_s;
         let mut calm = 0;
         let max_steps = max_steps + n;
+        // Plate heights at the last two multiples of 1000 steps: the creep window.
+        let z0 = self.walls.plate_z_m(&self.world);
+        let (mut mark, mut prev_mark) = ((n, z0), (n, z0));
         while n < max_steps {
             let s = self.step(false)?;
             n += 1;
+            if n.is_multiple_of(1000) {
+                prev_mark = mark;
+                mark = (n, self.walls.plate_z_m(&self.world));
+            }
             if n.is_multiple_of(500) {
                 progress(n, max_steps);
             }
@@ -320,6 +334,12 @@ impl DirectShearTest {
         }
         self.plate_start_z_m = self.walls.plate_z_m(&self.world);
         self.specimen_height_m = self.plate_start_z_m;
+        let (n_prev, z_prev) = prev_mark;
+        self.consolidation_creep_m_s = if n > n_prev {
+            (z_prev - self.plate_start_z_m) / ((n - n_prev) as f64 * self.world.dt_s)
+        } else {
+            0.0
+        };
         Ok(n)
     }
 
@@ -416,6 +436,7 @@ impl DirectShearTest {
             ballast_bodies: s.ballast_bodies,
             fines: None,
             geogrid: s.geogrid,
+            consolidation_creep_m_s: 0.0,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,

@@ -32,7 +32,16 @@ fn servo_holds_normal_stress_after_the_first_millimetre() {
     let prep = prepare(&scene, &mut never).unwrap();
     assert!(prep.specimen.porosity > 0.3 && prep.specimen.porosity < 0.6);
     let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
-    test.consolidate(40_000).unwrap();
+    let steps = test.consolidate(40_000).unwrap();
+    // At rest by the criterion (plate slower than 1 % of the shear velocity for 1000 steps),
+    // so the plate's mean descent over the last 1000–2000 steps is below that too.
+    assert!(steps < 40_000, "{steps}");
+    let v = scene.test.shear_velocity_m_s;
+    assert!(
+        test.consolidation_creep_m_s.abs() < 0.01 * v,
+        "creep {:.2e} m/s",
+        test.consolidation_creep_m_s
+    );
     // A consolidated specimen is a packing at rest: the floor carries the plate load and the
     // particles' weight. (A specimen still collapsing is partly held by local damping, which
     // acts on moving bodies only, and the floor then carries less; that state sheared with a
@@ -69,6 +78,26 @@ fn servo_holds_normal_stress_after_the_first_millimetre() {
     }
     assert!(rows >= 8, "{rows}");
     assert!(worst < 0.02, "σn off its target by {:.2} %", worst * 100.0);
+}
+
+#[test]
+fn consolidation_creep_is_the_plate_descent_over_its_last_steps() {
+    let scene = small_scene();
+    let mut never = |_: &str, _: f64| true;
+    let prep = prepare(&scene, &mut never).unwrap();
+    // Two runs of the same consolidation, stopped at 1000 and 2500 steps (long before rest:
+    // the criterion needs 1000 calm steps after the servo has caught the target). The window
+    // of the longer one starts at step 1000, where the shorter one ended: the creep is the
+    // plate's fall from there over 1500 steps, bit for bit the same steps.
+    let mut short = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    assert_eq!(short.consolidate(1000).unwrap(), 1000);
+    let mut long = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    assert_eq!(long.consolidate(2500).unwrap(), 2500);
+    let fall_m = short.plate_start_z_m - long.plate_start_z_m;
+    let expected = fall_m / (1500.0 * long.world.dt_s);
+    assert_eq!(long.consolidation_creep_m_s, expected);
+    // The grown specimen is still being compacted by the plate at this point.
+    assert!(expected > 0.0, "{expected:e}");
 }
 
 fn parse_err(text: &str) -> String {

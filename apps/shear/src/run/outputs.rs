@@ -62,6 +62,9 @@ pub struct Summary {
     pub wall_seconds: f64,
     /// I = γ̇·d50/√(σn/ρ).
     pub inertial_number: f64,
+    /// Descent speed of the plate at the end of the consolidation, m/s (positive: the
+    /// specimen still compacts under σn; above 1 % of the shear velocity a warning says so).
+    pub consolidation_creep_m_s: f64,
     /// Target σn, kPa.
     pub normal_stress_kpa: f64,
     /// Particle shape.
