@@ -191,7 +191,11 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         fines: fines.as_ref(),
         report: report.clone(),
     };
-    let summary = shear(&scene, &specimen, &add, out, &stop, started, &opts)?;
+    let test = consolidated(&scene, &specimen, &add)?;
+    // The rate check shears the same consolidated specimen: the two runs differ in the rate
+    // alone (consolidated apart, they would also differ in how long each settled).
+    let half_rate_test = args.rate_check.then(|| (test.0.copy(), test.1));
+    let summary = shear(&scene, &specimen, &add, test, out, &stop, started, &opts)?;
     println!(
         "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
         summary.peak_shear_stress_kpa,
@@ -201,15 +205,17 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         summary.inertial_number,
         summary.wall_seconds
     );
-    if args.rate_check && summary.complete {
+    if let (Some(half_rate_test), true) = (half_rate_test, summary.complete) {
         let mut slow = scene.clone();
         slow.test.shear_velocity_m_s *= 0.5;
         let dir = out.join("half_rate");
         std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        eprintln!("half rate, on the same consolidated specimen:");
         let s2 = shear(
             &slow,
             &specimen,
             &add,
+            half_rate_test,
             &dir,
             &stop,
             Instant::now(),
@@ -293,16 +299,13 @@ pub struct RunCheckpoint {
     progress: ShearProgress,
 }
 
-/// Consolidate and shear `specimen` under `scene`, writing the outputs in `out`.
-fn shear(
+/// Build the test of `specimen` under `scene` and consolidate it (the fines settle first).
+/// Returns the test, ready to shear, and the steps taken.
+fn consolidated(
     scene: &DirectShearScene,
     specimen: &Specimen,
     add: &Additions,
-    out: &Path,
-    stop: &StopFlag,
-    started: Instant,
-    opts: &Recording,
-) -> Result<Summary, String> {
+) -> Result<(DirectShearTest, u64), String> {
     let mut test = DirectShearTest::with_fines(scene, specimen, add.fines)?;
     eprintln!(
         "{} bodies ({} spheres), {} bonds: Δt = {:.3e} s ({} of the critical {:.3e} s)",
@@ -336,7 +339,7 @@ fn shear(
         );
     }
     let stage = std::time::Instant::now();
-    let consolidation_max = ((0.06 / test.world.dt_s) as u64).min(60_000);
+    let consolidation_max = scene.test.consolidation_cap(test.world.dt_s);
     let steps = {
         let bar = Progress::new(1, "consolidating");
         let r = test.consolidate_with_progress(consolidation_max, &mut |n, total| {
@@ -377,6 +380,24 @@ fn shear(
             100.0 * test.fines_below_shear_plane().unwrap_or(0.0)
         );
     }
+    Ok((test, steps))
+}
+
+/// Shear a consolidated `test` (its consolidation took `steps`) at `scene`'s shear velocity,
+/// writing the outputs in `out`.
+#[allow(clippy::too_many_arguments)]
+fn shear(
+    scene: &DirectShearScene,
+    specimen: &Specimen,
+    add: &Additions,
+    (mut test, steps): (DirectShearTest, u64),
+    out: &Path,
+    stop: &StopFlag,
+    started: Instant,
+    opts: &Recording,
+) -> Result<Summary, String> {
+    test.shear_velocity_m_s = scene.test.shear_velocity_m_s;
+    let creep = test.consolidation_creep_m_s;
     let total = test.steps_for(scene.test.shear_displacement_m);
     let inertial = test.inertial_number();
     eprintln!(

@@ -83,3 +83,49 @@ fn run_writes_curve_summary_and_states() {
     assert!(String::from_utf8_lossy(&st.stderr).contains("stiffness"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
+    let (dir, scene) = common::small_scene("rate_check_test");
+    let out = dir.join("out");
+    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
+        .args(["run", scene.to_str().unwrap(), "--rate-check", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(st.status.success(), "{err}");
+    // One consolidation, shared: the half-rate run starts from the same state.
+    assert_eq!(err.matches("consolidated under").count(), 1, "{err}");
+    let read = |p: std::path::PathBuf| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (full, half) = (
+        read(out.join("summary.json")),
+        read(out.join("half_rate").join("summary.json")),
+    );
+    assert_eq!(
+        full["consolidation_creep_m_s"],
+        half["consolidation_creep_m_s"]
+    );
+    let v = full["shear_velocity_m_s"].as_f64().unwrap();
+    assert_eq!(half["shear_velocity_m_s"].as_f64().unwrap(), 0.5 * v);
+    // Same consolidation: the half rate's extra steps are the fast run's shear steps.
+    let (s1, s2) = (
+        full["steps"].as_u64().unwrap(),
+        half["steps"].as_u64().unwrap(),
+    );
+    let consolidation = 2 * s1 - s2;
+    assert!(consolidation > 0 && consolidation < s1, "{s1} {s2}");
+    let rc = read(out.join("rate_check.json"));
+    let (p1, p2) = (
+        rc["peak_shear_stress_kpa"].as_f64().unwrap(),
+        rc["half_rate_peak_shear_stress_kpa"].as_f64().unwrap(),
+    );
+    assert_eq!(p1, full["peak_shear_stress_kpa"].as_f64().unwrap());
+    assert_eq!(p2, half["peak_shear_stress_kpa"].as_f64().unwrap());
+    let d = rc["difference_percent"].as_f64().unwrap();
+    assert!((d - 100.0 * (p1 - p2) / p2).abs() < 1e-9);
+    assert_eq!(rc["within_3_percent"].as_bool().unwrap(), d.abs() <= 3.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -420,6 +420,15 @@ impl DirectShearTest {
         }
     }
 
+    /// An independent copy that continues bit for bit as this test would (the rate check
+    /// shears one consolidated specimen at two rates).
+    pub fn copy(&self) -> Self {
+        let mut t = Self::from_state(self.save_state());
+        t.fines = self.fines.clone();
+        t.consolidation_creep_m_s = self.consolidation_creep_m_s;
+        t
+    }
+
     /// Continue a saved test.
     pub fn from_state(s: DirectShearSaved) -> Self {
         Self {

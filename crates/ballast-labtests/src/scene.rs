@@ -110,6 +110,19 @@ pub struct TestSection {
     pub plate_mass_kg: f64,
     /// A curve row every this much shear displacement, m.
     pub output_every_m: f64,
+    /// Most steps of the consolidation before shearing starts (default: 0.06 s of steps, at
+    /// most 60 000). A loose specimen that reaches the cap is still compacting: the run prints
+    /// its plate creep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub consolidation_max_steps: Option<u64>,
+}
+
+impl TestSection {
+    /// The consolidation's step cap for time step `dt_s`.
+    pub fn consolidation_cap(&self, dt_s: f64) -> u64 {
+        self.consolidation_max_steps
+            .unwrap_or(((0.06 / dt_s) as u64).min(60_000))
+    }
 }
 
 /// A direct shear scene.
@@ -239,6 +252,9 @@ impl DirectShearScene {
                 "test.servo_integral_fraction must be in [0, 0.1] (got {})",
                 t.servo_integral_fraction
             ));
+        }
+        if t.consolidation_max_steps == Some(0) {
+            return Err("test.consolidation_max_steps must be ≥ 1 (got 0)".into());
         }
         if !(t.plate_mass_kg.is_finite() && t.plate_mass_kg >= 0.0) {
             return Err(format!(

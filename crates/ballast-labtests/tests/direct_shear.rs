@@ -98,6 +98,14 @@ fn consolidation_creep_is_the_plate_descent_over_its_last_steps() {
     assert_eq!(long.consolidation_creep_m_s, expected);
     // The grown specimen is still being compacted by the plate at this point.
     assert!(expected > 0.0, "{expected:e}");
+    // A copy (the rate check's) shears bit for bit as the original.
+    let mut copy = long.copy();
+    assert_eq!(copy.consolidation_creep_m_s, long.consolidation_creep_m_s);
+    for _ in 0..500 {
+        assert_eq!(copy.step(true).unwrap(), long.step(true).unwrap());
+    }
+    assert_eq!(copy.world.bodies.pos, long.world.bodies.pos);
+    assert!(long.state().shear_displacement_m > 0.0);
 }
 
 fn parse_err(text: &str) -> String {
@@ -118,6 +126,23 @@ fn bad_scene_fields_are_named() {
     );
     let e = parse_err(&q.replace("normal_stress_pa = 51000.0", "normal_stress_pa = 0.0"));
     assert!(e.contains("test.normal_stress_pa"), "{e}");
+    for bad in ["0", "-5", "1.5"] {
+        let e = parse_err(&q.replace(
+            "[test]\n",
+            &format!("[test]\nconsolidation_max_steps = {bad}\n"),
+        ));
+        assert!(e.contains("consolidation_max_steps"), "{bad}: {e}");
+    }
+    // Absent: 0.06 s of steps, at most 60 000; given: exactly that many.
+    let s = DirectShearScene::parse(&q, scenes_dir()).unwrap();
+    assert_eq!(s.test.consolidation_cap(1e-6), 60_000);
+    assert_eq!(s.test.consolidation_cap(2e-6), 30_000);
+    let s = DirectShearScene::parse(
+        &q.replace("[test]\n", "[test]\nconsolidation_max_steps = 250000\n"),
+        scenes_dir(),
+    )
+    .unwrap();
+    assert_eq!(s.test.consolidation_cap(1e-6), 250_000);
 }
 
 #[test]
