@@ -19,7 +19,7 @@ mod plot;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use ballast_core::curve::write_curve_csv;
+use ballast_core::curve::{read_curve_csv, write_curve_csv};
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
 use ballast_labtests::{
@@ -236,6 +236,18 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             s2.peak_shear_stress_kpa,
             diff
         );
+        let bands = rate_check_bands(&out.join("curve.csv"), &dir.join("curve.csv"))?;
+        println!(
+            "rate check, mean τ per {RATE_BAND_PERCENT} % of shear strain: {}",
+            bands
+                .iter()
+                .map(|b| format!(
+                    "{}–{} % {:+.1} %",
+                    b["from_percent"], b["to_percent"], b["difference_percent"]
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
         let p = out.join("rate_check.json");
         let j = serde_json::json!({
             "shear_velocity_m_s": scene.test.shear_velocity_m_s,
@@ -243,6 +255,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             "half_rate_peak_shear_stress_kpa": s2.peak_shear_stress_kpa,
             "difference_percent": diff,
             "within_3_percent": diff.abs() <= 3.0,
+            "bands": bands,
         });
         std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
             .map_err(|e| format!("{}: {e}", p.display()))?;
@@ -265,6 +278,31 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         return Err("stopped before the end; what was written is kept".into());
     }
     Ok(())
+}
+
+/// Width of the strain bands of the rate check, %.
+const RATE_BAND_PERCENT: f64 = 2.0;
+
+/// Mean τ per band of shear strain at both rates (the curves of the run and of its half-rate
+/// run), with their difference relative to the half rate.
+fn rate_check_bands(full: &Path, half: &Path) -> Result<Vec<serde_json::Value>, String> {
+    let read = |p: &Path| read_curve_csv(p).map_err(|e| format!("{}: {e}", p.display()));
+    let (a, b) = (
+        outputs::band_means(&read(full)?, RATE_BAND_PERCENT),
+        outputs::band_means(&read(half)?, RATE_BAND_PERCENT),
+    );
+    Ok(a.iter()
+        .filter_map(|&(lo, hi, t1)| {
+            let &(_, _, t2) = b.iter().find(|x| x.0 == lo)?;
+            Some(serde_json::json!({
+                "from_percent": lo,
+                "to_percent": hi,
+                "shear_stress_kpa": t1,
+                "half_rate_shear_stress_kpa": t2,
+                "difference_percent": 100.0 * (t1 - t2) / t2,
+            }))
+        })
+        .collect())
 }
 
 /// Where the shear stage is: everything besides the test itself that a restart needs.

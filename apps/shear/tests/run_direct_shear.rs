@@ -127,5 +127,16 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     let d = rc["difference_percent"].as_f64().unwrap();
     assert!((d - 100.0 * (p1 - p2) / p2).abs() < 1e-9);
     assert_eq!(rc["within_3_percent"].as_bool().unwrap(), d.abs() <= 3.0);
+    // Mean τ per 2 % of strain: the small test shears 2 mm of a 100 mm box, one band.
+    let bands = rc["bands"].as_array().unwrap();
+    assert_eq!(bands.len(), 1, "{bands:?}");
+    let b = &bands[0];
+    assert_eq!(b["from_percent"].as_f64().unwrap(), 0.0);
+    let (t1, t2) = (
+        b["shear_stress_kpa"].as_f64().unwrap(),
+        b["half_rate_shear_stress_kpa"].as_f64().unwrap(),
+    );
+    assert!(t1 > 0.0 && t1 < p1 && t2 > 0.0 && t2 < p2, "{t1} {t2}");
+    assert!((b["difference_percent"].as_f64().unwrap() - 100.0 * (t1 - t2) / t2).abs() < 1e-9);
     let _ = std::fs::remove_dir_all(&dir);
 }
