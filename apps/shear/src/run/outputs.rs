@@ -204,7 +204,7 @@ pub fn band_means(curve: &[CurvePoint], width_percent: f64) -> Vec<(f64, f64, f6
         .fold(0.0, f64::max);
     let mut sums: Vec<(f64, usize)> = Vec::new();
     for c in curve {
-        if !(c.shear_strain_percent >= 0.0) {
+        if c.shear_strain_percent.is_nan() || c.shear_strain_percent < 0.0 {
             continue;
         }
         let k = (c.shear_strain_percent / width_percent) as usize;
