@@ -73,7 +73,7 @@ impl SceneFines {
 }
 
 /// Fines in the world: bodies `first_body..first_body + count`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FinesInWorld {
     /// First body.
     pub first_body: usize,

@@ -413,7 +413,9 @@ impl DirectShearTest {
             d50_m: self.d50_m,
             density_kg_m3: self.density_kg_m3,
             ballast_bodies: self.ballast_bodies,
+            fines: self.fines.clone(),
             geogrid: self.geogrid.clone(),
+            consolidation_creep_m_s: self.consolidation_creep_m_s,
             contacts: self.contacts,
             upper_weight_n: self.upper_weight_n,
             steps: self.steps,
@@ -423,10 +425,7 @@ impl DirectShearTest {
     /// An independent copy that continues bit for bit as this test would (the rate check
     /// shears one consolidated specimen at two rates).
     pub fn copy(&self) -> Self {
-        let mut t = Self::from_state(self.save_state());
-        t.fines = self.fines.clone();
-        t.consolidation_creep_m_s = self.consolidation_creep_m_s;
-        t
+        Self::from_state(self.save_state())
     }
 
     /// Continue a saved test.
@@ -443,9 +442,9 @@ impl DirectShearTest {
             d50_m: s.d50_m,
             density_kg_m3: s.density_kg_m3,
             ballast_bodies: s.ballast_bodies,
-            fines: None,
+            fines: s.fines,
             geogrid: s.geogrid,
-            consolidation_creep_m_s: 0.0,
+            consolidation_creep_m_s: s.consolidation_creep_m_s,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,
@@ -531,7 +530,9 @@ pub struct DirectShearSaved {
     d50_m: f64,
     density_kg_m3: f64,
     ballast_bodies: usize,
+    fines: Option<FinesInWorld>,
     geogrid: Option<GridInWorld>,
+    consolidation_creep_m_s: f64,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,

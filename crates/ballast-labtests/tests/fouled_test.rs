@@ -127,6 +127,12 @@ fn fines_placed_smaller_grow_to_full_size_before_consolidation() {
     assert!((pair.kn_n_m - 1.27e4 * 0.52e8 / (1.27e4 + 0.52e8)).abs() < 1e-6);
     let steps = test.consolidate(0).unwrap();
     assert_eq!(steps, 2000, "growth stages");
+    // A saved test (a checkpoint, the rate check's copy) keeps its fines: a resumed run still
+    // knows them (their step ratio in summary.json, their state).
+    let copy = DirectShearTest::from_state(test.save_state());
+    assert_eq!(copy.fines, test.fines);
+    assert!(copy.fines.is_some());
+    assert_eq!(copy.fines_step_ratio(), test.fines_step_ratio());
     let w = &test.world;
     for b in f.first_body..f.first_body + f.count {
         assert!(
