@@ -15,11 +15,12 @@ mod fouling;
 mod geogrid;
 mod outputs;
 mod plot;
+mod rate_check;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use ballast_core::curve::{read_curve_csv, write_curve_csv};
+use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
 use ballast_labtests::{
@@ -62,6 +63,10 @@ pub struct RunArgs {
     /// Also run at half the shear rate on the same specimen and report the peak difference.
     #[arg(long)]
     pub rate_check: bool,
+    /// With --rate-check: shear this many realizations of the consolidated specimen at both
+    /// rates (each further one held 500 steps longer under σn) and compare the mean peaks.
+    #[arg(long, default_value_t = 1)]
+    pub realizations: u64,
     /// Fouling: `coal` or `clay` fines in the voids, or `reduced-friction` (ballast friction
     /// lowered by VCI); overrides the scene's [fouling].
     #[arg(long)]
@@ -142,6 +147,15 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
 /// Run `shear run`.
 pub fn run(args: RunArgs) -> Result<(), String> {
     let started = Instant::now();
+    if args.realizations == 0 {
+        return Err("--realizations must be at least 1".into());
+    }
+    if args.realizations > 1 && !args.rate_check {
+        return Err(format!(
+            "--realizations {}: realizations are for the rate check; add --rate-check",
+            args.realizations
+        ));
+    }
     let scene = load_scene(&args)?;
     let out = &args.out;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -194,7 +208,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
     let test = consolidated(&scene, &specimen, &add)?;
     // The rate check shears the same consolidated specimen: the two runs differ in the rate
     // alone (consolidated apart, they would also differ in how long each settled).
-    let half_rate_test = args.rate_check.then(|| (test.0.copy(), test.1));
+    let base = args.rate_check.then(|| (test.0.copy(), test.1));
     let summary = shear(&scene, &specimen, &add, test, out, &stop, started, &opts)?;
     println!(
         "peak shear stress {:.1} kPa at {:.2} % shear strain, τ/σn = {:.3}, max dilation {:.2} %, I = {:.1e}, {:.0} s",
@@ -205,60 +219,53 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         summary.inertial_number,
         summary.wall_seconds
     );
-    if let (Some(half_rate_test), true) = (half_rate_test, summary.complete) {
+    if let (Some((base, steps)), true) = (base, summary.complete) {
         let mut slow = scene.clone();
         slow.test.shear_velocity_m_s *= 0.5;
-        let dir = out.join("half_rate");
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        eprintln!("half rate, on the same consolidated specimen:");
-        let s2 = shear(
-            &slow,
-            &specimen,
-            &add,
-            half_rate_test,
-            &dir,
-            &stop,
-            Instant::now(),
-            &Recording::default(),
-        )?;
-        let diff = (summary.peak_shear_stress_kpa - s2.peak_shear_stress_kpa)
-            / s2.peak_shear_stress_kpa
-            * 100.0;
-        let verdict = if diff.abs() <= 3.0 {
-            "within"
-        } else {
-            "NOT within"
+        // Realization k of the consolidated specimen sheared under `sc` into `dir`: its peak.
+        let shear_realization = |sc: &DirectShearScene, k: u64, dir: &Path| {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let t = rate_check::realization(&base, k)?;
+            let held = steps + k * rate_check::HOLD_STEPS;
+            let s = shear(
+                sc,
+                &specimen,
+                &add,
+                (t, held),
+                dir,
+                &stop,
+                Instant::now(),
+                &Recording::default(),
+            )?;
+            if !s.complete {
+                return Err("stopped before the end; what was written is kept".to_string());
+            }
+            Ok(s.peak_shear_stress_kpa)
         };
-        println!(
-            "rate check: peak {:.1} kPa at v = {} m/s, {:.1} kPa at half rate: {:+.1} % ({verdict} 3 %)",
-            summary.peak_shear_stress_kpa,
-            scene.test.shear_velocity_m_s,
-            s2.peak_shear_stress_kpa,
-            diff
-        );
-        let bands = rate_check_bands(&out.join("curve.csv"), &dir.join("curve.csv"))?;
-        println!(
-            "rate check, mean τ per {RATE_BAND_PERCENT} % of shear strain: {}",
-            bands
-                .iter()
-                .map(|b| format!(
-                    "{}–{} % {:+.1} %",
-                    b["from_percent"], b["to_percent"], b["difference_percent"]
-                ))
-                .collect::<Vec<_>>()
-                .join(", ")
-        );
-        let p = out.join("rate_check.json");
-        let j = serde_json::json!({
-            "shear_velocity_m_s": scene.test.shear_velocity_m_s,
-            "peak_shear_stress_kpa": summary.peak_shear_stress_kpa,
-            "half_rate_peak_shear_stress_kpa": s2.peak_shear_stress_kpa,
-            "difference_percent": diff,
-            "within_3_percent": diff.abs() <= 3.0,
-            "bands": bands,
-        });
-        std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
-            .map_err(|e| format!("{}: {e}", p.display()))?;
+        let mut pairs = Vec::new();
+        for k in 0..args.realizations {
+            let dir = match k {
+                0 => out.to_path_buf(),
+                k => out.join("realizations").join(k.to_string()),
+            };
+            let full_kpa = if k == 0 {
+                summary.peak_shear_stress_kpa
+            } else {
+                eprintln!(
+                    "realization {k}: the consolidated specimen held {} steps longer",
+                    k * rate_check::HOLD_STEPS
+                );
+                shear_realization(&scene, k, &dir)?
+            };
+            eprintln!("half rate, on the same consolidated specimen:");
+            let half_kpa = shear_realization(&slow, k, &dir.join("half_rate"))?;
+            pairs.push(rate_check::Pair { full_kpa, half_kpa });
+        }
+        let first_bands = rate_check::bands(
+            &out.join("curve.csv"),
+            &out.join("half_rate").join("curve.csv"),
+        )?;
+        rate_check::report(out, scene.test.shear_velocity_m_s, &pairs, first_bands)?;
     }
     if let (Some(n), Some(v)) = (summary.fines, summary.vci_percent) {
         println!("fines:    {n} in the voids, VCI {v:.2} %");
@@ -278,31 +285,6 @@ pub fn run(args: RunArgs) -> Result<(), String> {
         return Err("stopped before the end; what was written is kept".into());
     }
     Ok(())
-}
-
-/// Width of the strain bands of the rate check, %.
-const RATE_BAND_PERCENT: f64 = 2.0;
-
-/// Mean τ per band of shear strain at both rates (the curves of the run and of its half-rate
-/// run), with their difference relative to the half rate.
-fn rate_check_bands(full: &Path, half: &Path) -> Result<Vec<serde_json::Value>, String> {
-    let read = |p: &Path| read_curve_csv(p).map_err(|e| format!("{}: {e}", p.display()));
-    let (a, b) = (
-        outputs::band_means(&read(full)?, RATE_BAND_PERCENT),
-        outputs::band_means(&read(half)?, RATE_BAND_PERCENT),
-    );
-    Ok(a.iter()
-        .filter_map(|&(lo, hi, t1)| {
-            let &(_, _, t2) = b.iter().find(|x| x.0 == lo)?;
-            Some(serde_json::json!({
-                "from_percent": lo,
-                "to_percent": hi,
-                "shear_stress_kpa": t1,
-                "half_rate_shear_stress_kpa": t2,
-                "difference_percent": 100.0 * (t1 - t2) / t2,
-            }))
-        })
-        .collect())
 }
 
 /// Where the shear stage is: everything besides the test itself that a restart needs.

@@ -89,14 +89,23 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     let (dir, scene) = common::small_scene("rate_check_test");
     let out = dir.join("out");
     let st = Command::new(env!("CARGO_BIN_EXE_shear"))
-        .args(["run", scene.to_str().unwrap(), "--rate-check", "--out"])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--rate-check",
+            "--realizations",
+            "2",
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(st.status.success(), "{err}");
-    // One consolidation, shared: the half-rate run starts from the same state.
+    // One consolidation, shared: the half-rate runs and the second realization start from
+    // the same state.
     assert_eq!(err.matches("consolidated under").count(), 1, "{err}");
+    assert_eq!(err.matches("held 500 steps longer").count(), 1, "{err}");
     let read = |p: std::path::PathBuf| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
     };
@@ -126,7 +135,32 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     assert_eq!(p2, half["peak_shear_stress_kpa"].as_f64().unwrap());
     let d = rc["difference_percent"].as_f64().unwrap();
     assert!((d - 100.0 * (p1 - p2) / p2).abs() < 1e-9);
-    assert_eq!(rc["within_3_percent"].as_bool().unwrap(), d.abs() <= 3.0);
+    // Two realizations: the first is the run above, the second sheared in realizations/1.
+    let second = read(out.join("realizations/1/summary.json"));
+    let second_half = read(out.join("realizations/1/half_rate/summary.json"));
+    let r = rc["realizations"].as_array().unwrap();
+    assert_eq!(r.len(), 2);
+    assert_eq!(r[0]["peak_shear_stress_kpa"].as_f64().unwrap(), p1);
+    let (q1, q2) = (
+        second["peak_shear_stress_kpa"].as_f64().unwrap(),
+        second_half["peak_shear_stress_kpa"].as_f64().unwrap(),
+    );
+    assert_eq!(r[1]["peak_shear_stress_kpa"].as_f64().unwrap(), q1);
+    assert_eq!(
+        r[1]["half_rate_peak_shear_stress_kpa"].as_f64().unwrap(),
+        q2
+    );
+    // Held 500 steps longer, the steps of the second pair exceed the first's by as many.
+    assert_eq!(second["steps"].as_u64().unwrap(), s1 + 500);
+    assert_eq!(second_half["steps"].as_u64().unwrap(), s2 + 500);
+    let (m1, m2) = (0.5 * (p1 + q1), 0.5 * (p2 + q2));
+    assert!((rc["mean_peak_shear_stress_kpa"].as_f64().unwrap() - m1).abs() < 1e-9);
+    assert!((rc["half_rate_mean_peak_shear_stress_kpa"].as_f64().unwrap() - m2).abs() < 1e-9);
+    let md = rc["mean_difference_percent"].as_f64().unwrap();
+    assert!((md - 100.0 * (m1 - m2) / m2).abs() < 1e-9);
+    assert!(rc["standard_error_percent"].as_f64().unwrap() >= 0.0);
+    // With realizations the verdict is that of the means.
+    assert_eq!(rc["within_3_percent"].as_bool().unwrap(), md.abs() <= 3.0);
     // Mean τ per 2 % of strain: the small test shears 2 mm of a 100 mm box, one band.
     let bands = rc["bands"].as_array().unwrap();
     assert_eq!(bands.len(), 1, "{bands:?}");
@@ -139,4 +173,26 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     assert!(t1 > 0.0 && t1 < p1 && t2 > 0.0 && t2 < p2, "{t1} {t2}");
     assert!((b["difference_percent"].as_f64().unwrap() - 100.0 * (t1 - t2) / t2).abs() < 1e-9);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn realizations_need_the_rate_check_and_at_least_one() {
+    for (args, named) in [
+        (vec!["run", "--realizations", "3"], "--rate-check"),
+        (
+            vec!["run", "--rate-check", "--realizations", "0"],
+            "--realizations",
+        ),
+    ] {
+        let st = Command::new(env!("CARGO_BIN_EXE_shear"))
+            .args(&args)
+            .arg("--out")
+            .arg(std::env::temp_dir().join(format!("ballast_realizations_{}", std::process::id())))
+            .output()
+            .unwrap();
+        assert!(!st.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&st.stderr);
+        assert!(err.contains(named), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
 }

@@ -383,6 +383,19 @@ impl DirectShearTest {
         self.world.multirate().map_or(1, |m| m.ratio)
     }
 
+    /// Hold the consolidated specimen under the servo for `steps` more steps, then take the
+    /// plate height as the reference again. A packing is chaotic: after a few hundred steps
+    /// the same consolidated specimen shears as another realization would (the rate check's
+    /// realizations).
+    pub fn hold(&mut self, steps: u64) -> Result<(), String> {
+        for _ in 0..steps {
+            self.step(false)?;
+        }
+        self.plate_start_z_m = self.walls.plate_z_m(&self.world);
+        self.specimen_height_m = self.plate_start_z_m;
+        Ok(())
+    }
+
     /// Steps needed to shear to `displacement_m`.
     pub fn steps_for(&self, displacement_m: f64) -> u64 {
         (displacement_m / (self.shear_velocity_m_s * self.world.dt_s)).ceil() as u64

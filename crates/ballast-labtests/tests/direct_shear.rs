@@ -98,6 +98,19 @@ fn consolidation_creep_is_the_plate_descent_over_its_last_steps() {
     assert_eq!(long.consolidation_creep_m_s, expected);
     // The grown specimen is still being compacted by the plate at this point.
     assert!(expected > 0.0, "{expected:e}");
+    // Held longer, a copy is another state of the same specimen: σn still on target, the
+    // vertical displacement measured from the new plate height.
+    let mut held = long.copy();
+    held.hold(300).unwrap();
+    assert_ne!(held.world.bodies.pos, long.world.bodies.pos);
+    let st = held.state();
+    assert_eq!(st.vertical_displacement_m, 0.0);
+    assert_eq!(held.specimen_height_m, held.plate_start_z_m);
+    let target = scene.test.normal_stress_pa;
+    assert!(
+        (st.normal_stress_pa - target).abs() < 0.05 * target,
+        "{st:?}"
+    );
     // A copy (the rate check's) shears bit for bit as the original.
     let mut copy = long.copy();
     assert_eq!(copy.consolidation_creep_m_s, long.consolidation_creep_m_s);

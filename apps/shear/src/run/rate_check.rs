@@ -1,0 +1,188 @@
+//! `--rate-check`: the consolidated specimen sheared again at half the rate, in one or more
+//! realizations, and the peaks compared.
+//!
+//! Realization k > 0 is the consolidated specimen held `k · HOLD_STEPS` steps longer under σn
+//! ([`DirectShearTest::hold`]), then sheared at both rates. One full-size run's peak scatters by
+//! about ±7 % between such realizations (docs/direct-shear.md), so a 3 % criterion needs the
+//! mean over several: with more than one, the verdict compares the mean peaks.
+
+use std::path::Path;
+
+use ballast_core::curve::read_curve_csv;
+use ballast_labtests::DirectShearTest;
+use serde_json::{json, Value};
+
+use super::outputs::band_means;
+
+/// Steps a further realization is held under σn, per realization index.
+pub const HOLD_STEPS: u64 = 500;
+
+/// Width of the strain bands compared, %.
+pub const BAND_PERCENT: f64 = 2.0;
+
+/// The criterion: the default rate's peak within this of the half rate's, %.
+pub const CRITERION_PERCENT: f64 = 3.0;
+
+/// One realization's two peaks, kPa.
+#[derive(Debug, Clone, Copy)]
+pub struct Pair {
+    /// At the test's rate.
+    pub full_kpa: f64,
+    /// At half the rate.
+    pub half_kpa: f64,
+}
+
+/// Difference of `a` from `b`, % of `b`.
+fn percent(a: f64, b: f64) -> f64 {
+    100.0 * (a - b) / b
+}
+
+/// Mean and sample standard deviation.
+fn mean_sd(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    let var = if x.len() > 1 {
+        x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (m, var.sqrt())
+}
+
+/// The comparison of all realizations: (mean peak, half-rate mean peak, difference %,
+/// standard error of the difference %; 0 with one realization).
+pub fn compare(pairs: &[Pair]) -> (f64, f64, f64, f64) {
+    let full: Vec<f64> = pairs.iter().map(|p| p.full_kpa).collect();
+    let half: Vec<f64> = pairs.iter().map(|p| p.half_kpa).collect();
+    let ((m1, s1), (m2, s2)) = (mean_sd(&full), mean_sd(&half));
+    let n = pairs.len() as f64;
+    // Independent realizations at each rate: the variances of the two means add.
+    let se = 100.0 * ((s1 * s1 + s2 * s2) / n).sqrt() / m2;
+    (m1, m2, percent(m1, m2), se)
+}
+
+/// Mean τ per band of shear strain of the curves at both rates, with their difference.
+pub fn bands(full: &Path, half: &Path) -> Result<Vec<Value>, String> {
+    let read = |p: &Path| read_curve_csv(p).map_err(|e| format!("{}: {e}", p.display()));
+    let (a, b) = (
+        band_means(&read(full)?, BAND_PERCENT),
+        band_means(&read(half)?, BAND_PERCENT),
+    );
+    Ok(a.iter()
+        .filter_map(|&(lo, hi, t1)| {
+            let &(_, _, t2) = b.iter().find(|x| x.0 == lo)?;
+            Some(json!({
+                "from_percent": lo,
+                "to_percent": hi,
+                "shear_stress_kpa": t1,
+                "half_rate_shear_stress_kpa": t2,
+                "difference_percent": percent(t1, t2),
+            }))
+        })
+        .collect())
+}
+
+/// Print the verdict and write `rate_check.json` in `out`: the first realization's peaks and
+/// bands (its runs are `out` and `out/half_rate`) and, with several, every pair and the means.
+pub fn report(
+    out: &Path,
+    shear_velocity_m_s: f64,
+    pairs: &[Pair],
+    first_bands: Vec<Value>,
+) -> Result<(), String> {
+    let first = pairs[0];
+    let diff = percent(first.full_kpa, first.half_kpa);
+    let verdict = |d: f64| {
+        if d.abs() <= CRITERION_PERCENT {
+            "within"
+        } else {
+            "NOT within"
+        }
+    };
+    println!(
+        "rate check: peak {:.1} kPa at v = {shear_velocity_m_s} m/s, {:.1} kPa at half rate: {diff:+.1} % ({} {CRITERION_PERCENT} %)",
+        first.full_kpa,
+        first.half_kpa,
+        verdict(diff)
+    );
+    println!(
+        "rate check, mean τ per {BAND_PERCENT} % of shear strain: {}",
+        first_bands
+            .iter()
+            .map(|b| format!(
+                "{}–{} % {:+.1} %",
+                b["from_percent"], b["to_percent"], b["difference_percent"]
+            ))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let mut j = json!({
+        "shear_velocity_m_s": shear_velocity_m_s,
+        "peak_shear_stress_kpa": first.full_kpa,
+        "half_rate_peak_shear_stress_kpa": first.half_kpa,
+        "difference_percent": diff,
+        "within_3_percent": diff.abs() <= CRITERION_PERCENT,
+        "bands": first_bands,
+    });
+    if pairs.len() > 1 {
+        let (m1, m2, d, se) = compare(pairs);
+        println!(
+            "rate check over {} realizations: mean peak {m1:.1} kPa at v = {shear_velocity_m_s} m/s, {m2:.1} kPa at half rate: {d:+.1} % ± {se:.1} % (standard error; {} {CRITERION_PERCENT} %)",
+            pairs.len(),
+            verdict(d)
+        );
+        j["realizations"] = pairs
+            .iter()
+            .map(|p| {
+                json!({
+                    "peak_shear_stress_kpa": p.full_kpa,
+                    "half_rate_peak_shear_stress_kpa": p.half_kpa,
+                    "difference_percent": percent(p.full_kpa, p.half_kpa),
+                })
+            })
+            .collect();
+        j["mean_peak_shear_stress_kpa"] = json!(m1);
+        j["half_rate_mean_peak_shear_stress_kpa"] = json!(m2);
+        j["mean_difference_percent"] = json!(d);
+        j["standard_error_percent"] = json!(se);
+        j["within_3_percent"] = json!(d.abs() <= CRITERION_PERCENT);
+    }
+    let p = out.join("rate_check.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
+        .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// Realization `k` of the consolidated `base`: a copy held `k · HOLD_STEPS` steps longer.
+pub fn realization(base: &DirectShearTest, k: u64) -> Result<DirectShearTest, String> {
+    let mut t = base.copy();
+    t.hold(k * HOLD_STEPS)?;
+    Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_comparison_of_realizations_is_the_difference_of_the_mean_peaks() {
+        let pairs = [
+            Pair {
+                full_kpa: 70.0,
+                half_kpa: 64.0,
+            },
+            Pair {
+                full_kpa: 72.0,
+                half_kpa: 74.0,
+            },
+        ];
+        let (m1, m2, d, se) = compare(&pairs);
+        assert_eq!((m1, m2), (71.0, 69.0));
+        assert!((d - 100.0 * 2.0 / 69.0).abs() < 1e-12);
+        // Sample variances 2 and 50: se = √((2 + 50)/2) / 69.
+        assert!((se - 100.0 * 26f64.sqrt() / 69.0).abs() < 1e-12, "{se}");
+        // One realization: no spread to estimate.
+        let (_, _, d1, se1) = compare(&pairs[..1]);
+        assert!((d1 - 100.0 * 6.0 / 64.0).abs() < 1e-12);
+        assert_eq!(se1, 0.0);
+    }
+}
