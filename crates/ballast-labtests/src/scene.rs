@@ -112,8 +112,9 @@ pub struct TestSection {
     pub output_every_m: f64,
     /// Most steps of the consolidation before shearing starts (default: 0.06 s of steps, at
     /// most 60 000). A loose specimen that reaches the cap is still compacting: the run prints
-    /// its plate creep.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// its plate creep. (Always serialized: checkpoints hold the scene in a format that is
+    /// not self-describing.)
+    #[serde(default)]
     pub consolidation_max_steps: Option<u64>,
 }
 
