@@ -1,24 +1,26 @@
 //! `shear run` end to end on a small scene: the files and their columns.
 
-use std::process::Command;
+use std::path::Path;
+use std::process::{Command, Output};
 
 mod common;
+
+/// `shear run` with `args`, writing into `out`.
+fn shear_run(args: &[&str], out: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_shear"))
+        .arg("run")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
 
 #[test]
 fn run_writes_curve_summary_and_states() {
     let (dir, scene) = common::small_scene("run_test");
     let out = dir.join("out");
-    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
-        .args([
-            "run",
-            scene.to_str().unwrap(),
-            "--normal-stress",
-            "51kPa",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let st = shear_run(&[scene.to_str().unwrap(), "--normal-stress", "51kPa"], &out);
     assert!(
         st.status.success(),
         "{}",
@@ -74,11 +76,7 @@ fn run_writes_curve_summary_and_states() {
             .replace("[walls]\n", "[walls]\nstiffness = 1\n"),
     )
     .unwrap();
-    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
-        .args(["run", scene.to_str().unwrap(), "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let st = shear_run(&[scene.to_str().unwrap()], &out);
     assert!(!st.status.success());
     assert!(String::from_utf8_lossy(&st.stderr).contains("stiffness"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -88,18 +86,15 @@ fn run_writes_curve_summary_and_states() {
 fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     let (dir, scene) = common::small_scene("rate_check_test");
     let out = dir.join("out");
-    let st = Command::new(env!("CARGO_BIN_EXE_shear"))
-        .args([
-            "run",
+    let st = shear_run(
+        &[
             scene.to_str().unwrap(),
             "--rate-check",
             "--realizations",
             "2",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(st.status.success(), "{err}");
     // One consolidation, shared: the half-rate runs and the second realization start from
@@ -177,19 +172,15 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
 
 #[test]
 fn realizations_need_the_rate_check_and_at_least_one() {
+    let out = std::env::temp_dir().join(format!("ballast_realizations_{}", std::process::id()));
     for (args, named) in [
-        (vec!["run", "--realizations", "3"], "--rate-check"),
+        (vec!["--realizations", "3"], "--rate-check"),
         (
-            vec!["run", "--rate-check", "--realizations", "0"],
+            vec!["--rate-check", "--realizations", "0"],
             "--realizations",
         ),
     ] {
-        let st = Command::new(env!("CARGO_BIN_EXE_shear"))
-            .args(&args)
-            .arg("--out")
-            .arg(std::env::temp_dir().join(format!("ballast_realizations_{}", std::process::id())))
-            .output()
-            .unwrap();
+        let st = shear_run(&args, &out);
         assert!(!st.status.success(), "{args:?}");
         let err = String::from_utf8_lossy(&st.stderr);
         assert!(err.contains(named), "{args:?}: {err}");
