@@ -1,7 +1,10 @@
 #!/bin/sh
 # LIGGGHTS-PUBLIC 3.8 on the ballast bench sphere bed, 2 MPI ranks; prints the time per step.
 #
-#   benches/peers/run_liggghts.sh [steps] [bin|multi]
+#   benches/peers/run_liggghts.sh [steps] [bin|multi] [settle_steps]
+#
+# settle_steps (default 4000) picks the bed as `shear bench --settle-steps` does: 24000 gives
+# the loaded bed (0.84 contacts per sphere against 0.14).
 #
 # Needs `liggghts` and `mpirun` (Debian: apt-get install liggghts openmpi-bin) and a release
 # build of `shear` (CARGO_TARGET_DIR honoured). Writes the bed with `shear bench --write-lammps`
@@ -9,11 +12,16 @@
 set -eu
 steps=${1:-200}
 nstyle=${2:-bin}
+settle=${3:-4000}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 shear=${CARGO_TARGET_DIR:-target}/release/shear
-data=target/bench-bed-spheres-100000.data
-out=$("$shear" bench --clumps 0 --steps 0 --write-lammps "$data")
+if [ "$settle" = 4000 ]; then
+    data=target/bench-bed-spheres-100000.data
+else
+    data=target/bench-bed-spheres-100000-s$settle.data
+fi
+out=$("$shear" bench --clumps 0 --steps 0 --settle-steps "$settle" --write-lammps "$data")
 dt=$(printf '%s\n' "$out" | sed -n 's/.*LIGGGHTS_DT=//p')
 skin=$(printf '%s\n' "$out" | sed -n 's/.*skin \([0-9.e+-]*\) m.*/\1/p')
 echo "bed: $data, dt = $dt s, skin = $skin m, $steps steps, neighbor $nstyle, 2 MPI ranks"

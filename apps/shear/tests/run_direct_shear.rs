@@ -167,6 +167,14 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     );
     assert!(t1 > 0.0 && t1 < p1 && t2 > 0.0 && t2 < p2, "{t1} {t2}");
     assert!((b["difference_percent"].as_f64().unwrap() - 100.0 * (t1 - t2) / t2).abs() < 1e-9);
+    // The printed band: whole percent of strain, the difference to one decimal.
+    let stdout = String::from_utf8_lossy(&st.stdout);
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("rate check, mean τ per 2 % of shear strain: "))
+        .unwrap_or_else(|| panic!("no band line in {stdout}"));
+    let printed = format!("0–2 % {:+.1} %", b["difference_percent"].as_f64().unwrap());
+    assert!(line.ends_with(&printed), "{line} (expected … {printed})");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

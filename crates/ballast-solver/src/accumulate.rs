@@ -92,11 +92,14 @@ pub(crate) fn body_load<const DASHPOTS: bool>(
     };
     for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
         let p = (e & !SIDE_J) as usize;
+        // SAFETY: every incidence is the index of a pair of `c.pairs`
+        // (`ContactSet::rebuild_incidence`), and `live` and `out` are as long as that list:
+        // the callers assert `ContactSet::incidences_index_outputs` before the body sums.
         // `live` equals `out[p].active` after the pair loop, and is dense.
-        if !c.live[p] {
+        if !unsafe { *c.live.get_unchecked(p) } {
             continue;
         }
-        let o = &c.out[p];
+        let o = unsafe { c.out.get_unchecked(p) };
         let on_j = e & SIDE_J != 0;
         let (fk, mk) = if on_j {
             (o.force, o.moment)
@@ -127,6 +130,26 @@ pub(crate) fn body_load<const DASHPOTS: bool>(
         l.slip += o.friction;
     }
     l
+}
+
+/// The common length of the sphere arrays the pair loop reads unchecked.
+fn sphere_arrays(s: &crate::Spheres) -> usize {
+    let n = s.radius.len();
+    assert!(
+        s.pos.len() == n && s.body.len() == n && s.material.len() == n,
+        "sphere arrays of different lengths"
+    );
+    n
+}
+
+/// The common length of the body arrays the pair loop reads unchecked.
+fn body_arrays(b: &crate::Bodies) -> usize {
+    let n = b.mass.len();
+    assert!(
+        b.vel.len() == n && b.omega.len() == n && b.pos.len() == n,
+        "body arrays of different lengths"
+    );
+    n
 }
 
 /// What the pair loops need of the world, borrowed once.
@@ -198,6 +221,11 @@ fn sphere_pairs(
     stats: &mut Vec<ChunkStats>,
 ) -> (f64, u32, bool) {
     let (b, s, nm) = (w.bodies, w.spheres, w.n_materials);
+    let (ns, nb) = (sphere_arrays(s), body_arrays(b));
+    assert!(
+        c.pairs_within(ns),
+        "candidate pairs not checked against the spheres"
+    );
     span.reset_stats(stats, CHUNK);
     let Span { range, dt } = span;
     let lo = range.start;
@@ -212,38 +240,76 @@ fn sphere_pairs(
             let base = lo + chunk * CHUNK;
             // Kept local and stored once: neighbouring chunks' stats share cache lines.
             let mut st = ChunkStats::default();
-            for k in 0..out.len() {
-                let (i, j) = pairs[base + k];
+            let pairs = &pairs[base..base + out.len()];
+            for (k, (((&(i, j), out), hist), live)) in pairs
+                .iter()
+                .zip(out.iter_mut())
+                .zip(hist.iter_mut())
+                .zip(live.iter_mut())
+                .enumerate()
+            {
                 let (i, j) = (i as usize, j as usize);
-                let (ri, rj) = (s.radius[i], s.radius[j]);
-                let Some(ov) = sphere_sphere(Vec3::from(s.pos[i]), ri, Vec3::from(s.pos[j]), rj)
-                else {
+                // SAFETY: i, j < ns, the length of every sphere array: the pair list was
+                // checked against it when adopted (asserted before the loop). A check per
+                // read was a tenth of the instructions of a step.
+                let (ri, rj, xi, xj) = unsafe {
+                    (
+                        *s.radius.get_unchecked(i),
+                        *s.radius.get_unchecked(j),
+                        *s.pos.get_unchecked(i),
+                        *s.pos.get_unchecked(j),
+                    )
+                };
+                let Some(ov) = sphere_sphere(Vec3::from(xi), ri, Vec3::from(xj), rj) else {
                     // Not touching: the slot must read as default; it already does
                     // unless it was live.
-                    if live[k] {
-                        out[k] = PairOut::default();
-                        hist[k] = ContactHistory::default();
-                        live[k] = false;
+                    if *live {
+                        *out = PairOut::default();
+                        *hist = ContactHistory::default();
+                        *live = false;
                     }
                     continue;
                 };
-                live[k] = true;
-                let (bi, bj) = (s.body[i] as usize, s.body[j] as usize);
-                let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
-                let vj = b.vel[bj] + b.omega[bj].cross(&(ov.point_m - b.pos[bj]));
-                let (mi, mj) = (b.mass[bi], b.mass[bj]);
+                *live = true;
+                // SAFETY: as above.
+                let (bi, bj, mat_i, mat_j) = unsafe {
+                    (
+                        *s.body.get_unchecked(i) as usize,
+                        *s.body.get_unchecked(j) as usize,
+                        *s.material.get_unchecked(i) as usize,
+                        *s.material.get_unchecked(j) as usize,
+                    )
+                };
+                assert!(
+                    bi < nb && bj < nb,
+                    "sphere of a body beyond the {nb} bodies"
+                );
+                // SAFETY: bi, bj < nb, the length of every body array (`body_arrays`).
+                let (vel_i, vel_j, omega_i, omega_j, pos_i, pos_j, mi, mj) = unsafe {
+                    (
+                        *b.vel.get_unchecked(bi),
+                        *b.vel.get_unchecked(bj),
+                        *b.omega.get_unchecked(bi),
+                        *b.omega.get_unchecked(bj),
+                        *b.pos.get_unchecked(bi),
+                        *b.pos.get_unchecked(bj),
+                        *b.mass.get_unchecked(bi),
+                        *b.mass.get_unchecked(bj),
+                    )
+                };
+                let vi = vel_i + omega_i.cross(&(ov.point_m - pos_i));
+                let vj = vel_j + omega_j.cross(&(ov.point_m - pos_j));
                 let kin = ContactKinematics {
                     normal: ov.normal,
                     depth_m: ov.depth_m,
                     relative_velocity_m_s: vj - vi,
-                    relative_angular_velocity_rad_s: b.omega[bj] - b.omega[bi],
+                    relative_angular_velocity_rad_s: omega_j - omega_i,
                     effective_mass_kg: mi * mj / (mi + mj),
                     dt_s: dt,
                 };
-                let idx = s.material[i] as usize * nm + s.material[j] as usize;
-                let f = w.force(idx, &kin, &mut hist[k]);
+                let f = w.force(mat_i * nm + mat_j, &kin, hist);
                 st.note(&f, ov.depth_m / ri.min(rj), base + k);
-                out[k] = PairOut::touching(&f, &ov);
+                *out = PairOut::touching(&f, &ov);
             }
             *stats_out = st;
         });
@@ -408,6 +474,7 @@ impl World {
     fn accumulate_forces_with<const DASHPOTS: bool>(&mut self) {
         let g = self.gravity_m_s2;
         let c = &self.contacts;
+        assert!(c.incidences_index_outputs(), "contact lists out of step");
         let b = &mut self.bodies;
         let (pos, mass) = (&b.pos, &b.mass);
         let n = b.len();

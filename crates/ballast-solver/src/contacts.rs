@@ -14,6 +14,7 @@ pub(crate) const SIDE_J: u32 = 1 << 31;
 
 /// This step's result for one candidate pair (zero when not touching).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[repr(align(128))]
 pub(crate) struct PairOut {
     /// Force on `j` (on the wall for wall pairs), N.
     pub force: Vec3,
@@ -64,6 +65,14 @@ pub(crate) struct ContactSet {
     /// CSR of body → wall-pair incidences.
     pub body_wall_start: Vec<u32>,
     pub body_wall_inc: Vec<u32>,
+    /// Number of spheres every pair of `pairs` was checked to lie within when the list was
+    /// adopted (`usize::MAX`: not checked, e.g. just deserialised).
+    #[serde(skip, default = "unchecked_pairs")]
+    pair_spheres: usize,
+    /// Length of the pair list `body_inc` was built from: its entries index a list that long.
+    /// Not saved (a restored set rebuilds its incidences), so 0 until then.
+    #[serde(skip)]
+    incidence_pairs: usize,
     #[serde(skip)]
     scratch_hist: Vec<ContactHistory>,
     #[serde(skip)]
@@ -89,6 +98,8 @@ impl Default for ContactSet {
             body_inc: Vec::new(),
             body_wall_start: Vec::new(),
             body_wall_inc: Vec::new(),
+            pair_spheres: usize::MAX,
+            incidence_pairs: 0,
             scratch_hist: Vec::new(),
             scratch_pairs: Vec::new(),
             scratch_out: Vec::new(),
@@ -101,7 +112,14 @@ impl ContactSet {
     /// slow spheres the list is split, fast pairs first, and the slow pairs also keep their
     /// last result: it acts on the fast bodies until the slow pairs are evaluated again.
     /// (Without, every pair is fast and the list keeps its order.)
-    pub fn adopt_pairs(&mut self, new_pairs: &[(u32, u32)]) {
+    pub fn adopt_pairs(&mut self, new_pairs: &[(u32, u32)], n_spheres: usize) {
+        assert!(
+            new_pairs
+                .iter()
+                .all(|&(i, j)| (i as usize) < n_spheres && (j as usize) < n_spheres),
+            "a candidate pair beyond the {n_spheres} spheres"
+        );
+        self.pair_spheres = n_spheres;
         let slow = self.slow_sphere;
         let key = |p: &(u32, u32)| Self::order_key(slow, p);
         let split = &mut self.scratch_pairs;
@@ -246,8 +264,22 @@ impl ContactSet {
         self.n_fast_wall = n_fast;
     }
 
+    /// Whether every pair's spheres index arrays of `n_spheres` spheres.
+    pub fn pairs_within(&self, n_spheres: usize) -> bool {
+        self.pair_spheres == n_spheres
+    }
+
+    /// Whether every sphere-pair incidence indexes `live` and `out`: the incidences were built
+    /// from the current pair list and both are as long as it. The per-body sums read them
+    /// unchecked after asserting this once.
+    pub fn incidences_index_outputs(&self) -> bool {
+        let n = self.pairs.len();
+        self.incidence_pairs == n && self.live.len() == n && self.out.len() == n
+    }
+
     /// Rebuild both incidence lists from the pair lists.
     pub fn rebuild_incidence(&mut self, sphere_body: &[u32], n_bodies: usize) {
+        self.incidence_pairs = self.pairs.len();
         build_csr(
             n_bodies,
             self.pairs.iter().enumerate().flat_map(|(k, &(a, b))| {
@@ -269,6 +301,10 @@ impl ContactSet {
             &mut self.body_wall_inc,
         );
     }
+}
+
+fn unchecked_pairs() -> usize {
+    usize::MAX
 }
 
 /// Counting sort of (body, entry) by body, keeping entry order within a body.
@@ -339,10 +375,10 @@ mod tests {
     #[test]
     fn history_follows_its_pair() {
         let mut c = ContactSet::default();
-        c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)]);
+        c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)], 3);
         c.hist[1].shear_force_n = Vec3::x();
         c.hist[2].shear_force_n = Vec3::y();
-        c.adopt_pairs(&[(0, 2), (0, 3), (1, 2)]);
+        c.adopt_pairs(&[(0, 2), (0, 3), (1, 2)], 4);
         assert_eq!(c.hist[0].shear_force_n, Vec3::x());
         assert_eq!(c.hist[1].shear_force_n, Vec3::zeros());
         assert_eq!(c.hist[2].shear_force_n, Vec3::y());
@@ -351,7 +387,7 @@ mod tests {
     #[test]
     fn incidence_lists_every_pair_twice_in_order() {
         let mut c = ContactSet::default();
-        c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)]);
+        c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)], 3);
         c.rebuild_incidence(&[0, 1, 1], 2);
         assert_eq!(c.body_start, vec![0, 2, 6]);
         assert_eq!(c.body_inc, vec![0, 1, SIDE_J, 1 | SIDE_J, 2, 2 | SIDE_J]);

@@ -325,6 +325,11 @@ impl World {
         let stores_applied = motion.alpha > 0.0;
         self.applied_is_unbalanced = !stores_applied;
         let c = &self.contacts;
+        // `body_load` reads the pair outputs unchecked; this is what makes that sound.
+        assert!(
+            !SUM_LOADS || c.incidences_index_outputs(),
+            "contact lists out of step"
+        );
         let n = self.bodies.len();
         let chunk_len = body_chunk(n, self.spheres.len());
         let b = &mut self.bodies;
@@ -348,12 +353,20 @@ impl World {
             .enumerate()
             .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums_out))| {
                 let base = chunk * chunk_len;
+                // The chunk's slices of the per-body constants, as long as `x`: indexed by
+                // `i` below without a bounds check each.
+                let n = x.len();
+                let (mass, inertia) = (&mass[base..][..n], &inertia[base..][..n]);
+                let (iso, fixed) = (&iso[base..][..n], &fixed[base..][..n]);
+                let (v, w, q) = (&mut v[..n], &mut w[..n], &mut q[..n]);
+                let (force, torque) = (&mut force[..n], &mut torque[..n]);
+                let (af, at) = (&mut af[..n], &mut at[..n]);
                 // Kept local and stored once: neighbouring chunks' sums share cache lines.
                 let mut sums = BodyChunk::default();
-                for i in 0..x.len() {
+                for i in 0..n {
                     let k = base + i;
                     let dashpot = if SUM_LOADS {
-                        let l = body_load::<DASHPOTS>(c, k, x[i], g * mass[k]);
+                        let l = body_load::<DASHPOTS>(c, k, x[i], g * mass[i]);
                         force[i] = l.force;
                         torque[i] = l.torque;
                         sums.slip += l.slip;
@@ -376,10 +389,10 @@ impl World {
                             &slow_motion
                         },
                         state,
-                        mass[k],
-                        &inertia[k],
-                        iso[k],
-                        fixed[k],
+                        mass[i],
+                        &inertia[i],
+                        iso[i],
+                        fixed[i],
                         &force[i],
                         &torque[i],
                         dashpot,

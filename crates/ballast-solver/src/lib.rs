@@ -21,6 +21,11 @@
 //!
 //! Determinism: every parallel loop writes to its own slot and every sum runs in a fixed order
 //! over fixed-size chunks, so results are bit-identical for any thread count and run to run.
+//!
+//! Bounds: the pair loop and the per-body sums read the sphere, body and pair-result arrays
+//! without a check per read; the indices they use are checked once (the pair list against the
+//! sphere count when adopted, array lengths each step, body indices per touching pair), so
+//! state broken by hand between steps stops the step with a panic.
 
 mod accumulate;
 mod bodies;

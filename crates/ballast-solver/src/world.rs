@@ -382,7 +382,8 @@ impl World {
             force || walls_moved,
         );
         if rebuilt {
-            self.contacts.adopt_pairs(self.broad.pairs());
+            self.contacts
+                .adopt_pairs(self.broad.pairs(), self.spheres.len());
             self.contacts.rebuild_wall_pairs(
                 &self.spheres.pos,
                 &self.spheres.radius,

@@ -109,10 +109,17 @@ pub fn report(
         "rate check, mean τ per {BAND_PERCENT} % of shear strain: {}",
         first_bands
             .iter()
-            .map(|b| format!(
-                "{}–{} % {:+.1} %",
-                b["from_percent"], b["to_percent"], b["difference_percent"]
-            ))
+            .map(|b| {
+                // Values of the JSON record: a `Value` prints all its digits whatever the
+                // format asks for, so take the numbers out first.
+                let num = |key: &str| b[key].as_f64().unwrap_or(f64::NAN);
+                format!(
+                    "{:.0}–{:.0} % {:+.1} %",
+                    num("from_percent"),
+                    num("to_percent"),
+                    num("difference_percent")
+                )
+            })
             .collect::<Vec<_>>()
             .join(", ")
     );
