@@ -153,7 +153,12 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     assert!((rc["half_rate_mean_peak_shear_stress_kpa"].as_f64().unwrap() - m2).abs() < 1e-9);
     let md = rc["mean_difference_percent"].as_f64().unwrap();
     assert!((md - 100.0 * (m1 - m2) / m2).abs() < 1e-9);
-    assert!(rc["standard_error_percent"].as_f64().unwrap() >= 0.0);
+    let se = rc["standard_error_percent"].as_f64().unwrap();
+    assert!(se >= 0.0);
+    assert_eq!(
+        rc["standard_error_within_3_percent"].as_bool().unwrap(),
+        se <= 3.0
+    );
     // With realizations the verdict is that of the means.
     assert_eq!(rc["within_3_percent"].as_bool().unwrap(), md.abs() <= 3.0);
     // Mean τ per 2 % of strain: the small test shears 2 mm of a 100 mm box, one band.

@@ -134,9 +134,9 @@ pub fn report(
     if pairs.len() > 1 {
         let (m1, m2, d, se) = compare(pairs);
         println!(
-            "rate check over {} realizations: mean peak {m1:.1} kPa at v = {shear_velocity_m_s} m/s, {m2:.1} kPa at half rate: {d:+.1} % ± {se:.1} % (standard error; {} {CRITERION_PERCENT} %)",
+            "rate check over {} realizations: mean peak {m1:.1} kPa at v = {shear_velocity_m_s} m/s, {m2:.1} kPa at half rate: {d:+.1} % ± {se:.1} % (standard error; {})",
             pairs.len(),
-            verdict(d)
+            realizations_verdict(d, se)
         );
         j["realizations"] = pairs
             .iter()
@@ -153,10 +153,28 @@ pub fn report(
         j["mean_difference_percent"] = json!(d);
         j["standard_error_percent"] = json!(se);
         j["within_3_percent"] = json!(d.abs() <= CRITERION_PERCENT);
+        j["standard_error_within_3_percent"] = json!(se <= CRITERION_PERCENT);
     }
     let p = out.join("rate_check.json");
     std::fs::write(&p, serde_json::to_string_pretty(&j).unwrap_or_default())
         .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// The verdict on the mean difference `d` of the realizations and its standard error `se`
+/// (both %): the means can agree within the criterion while their scatter is too large to
+/// tell, and a difference can exceed it while lying within the scatter.
+fn realizations_verdict(d: f64, se: f64) -> String {
+    let c = CRITERION_PERCENT;
+    match (d.abs() <= c, se <= c) {
+        (true, true) => format!("within {c} %"),
+        (true, false) => format!(
+            "within {c} % on the means, but the standard error exceeds {c} %: not resolved, more realizations needed"
+        ),
+        (false, _) if d.abs() <= 2.0 * se => format!(
+            "NOT within {c} % on the means, but within two standard errors of zero: not resolved, more realizations needed"
+        ),
+        (false, _) => format!("NOT within {c} %"),
+    }
 }
 
 /// Realization `k` of the consolidated `base`: a copy held `k · HOLD_STEPS` steps longer.
@@ -169,6 +187,25 @@ pub fn realization(base: &DirectShearTest, k: u64) -> Result<DirectShearTest, St
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_verdict_on_realizations_weighs_the_scatter() {
+        assert_eq!(realizations_verdict(1.0, 2.0), "within 3 %");
+        // The quick box at 0.05 against 0.025 m/s: +0.2 % ± 4.6 %.
+        let v = realizations_verdict(0.2, 4.6);
+        assert!(
+            v.starts_with("within 3 % on the means") && v.contains("not resolved"),
+            "{v}"
+        );
+        // 0.1 against 0.05 m/s: −9.7 % ± 5.9 %, within two standard errors.
+        let v = realizations_verdict(-9.7, 5.9);
+        assert!(
+            v.starts_with("NOT within 3 %") && v.contains("not resolved"),
+            "{v}"
+        );
+        // 0.2 against 0.1 m/s: +35 % ± 12 %, a resolved rate effect.
+        assert_eq!(realizations_verdict(35.0, 11.6), "NOT within 3 %");
+    }
 
     #[test]
     fn the_comparison_of_realizations_is_the_difference_of_the_mean_peaks() {
