@@ -92,18 +92,11 @@ pub fn report(
 ) -> Result<(), String> {
     let first = pairs[0];
     let diff = percent(first.full_kpa, first.half_kpa);
-    let verdict = |d: f64| {
-        if d.abs() <= CRITERION_PERCENT {
-            "within"
-        } else {
-            "NOT within"
-        }
-    };
     println!(
-        "rate check: peak {:.1} kPa at v = {shear_velocity_m_s} m/s, {:.1} kPa at half rate: {diff:+.1} % ({} {CRITERION_PERCENT} %)",
+        "rate check: peak {:.1} kPa at v = {shear_velocity_m_s} m/s, {:.1} kPa at half rate: {diff:+.1} % ({})",
         first.full_kpa,
         first.half_kpa,
-        verdict(diff)
+        verdict(diff, 0.0)
     );
     println!(
         "rate check, mean τ per {BAND_PERCENT} % of shear strain: {}",
@@ -136,7 +129,7 @@ pub fn report(
         println!(
             "rate check over {} realizations: mean peak {m1:.1} kPa at v = {shear_velocity_m_s} m/s, {m2:.1} kPa at half rate: {d:+.1} % ± {se:.1} % (standard error; {})",
             pairs.len(),
-            realizations_verdict(d, se)
+            verdict(d, se)
         );
         j["realizations"] = pairs
             .iter()
@@ -160,10 +153,11 @@ pub fn report(
         .map_err(|e| format!("{}: {e}", p.display()))
 }
 
-/// The verdict on the mean difference `d` of the realizations and its standard error `se`
-/// (both %): the means can agree within the criterion while their scatter is too large to
-/// tell, and a difference can exceed it while lying within the scatter.
-fn realizations_verdict(d: f64, se: f64) -> String {
+/// The verdict on a difference `d` of peaks and its standard error `se` (both %; `se` 0 for a
+/// single pair, which has no scatter to estimate): the means of realizations can agree within
+/// the criterion while their scatter is too large to tell, and a difference can exceed it
+/// while lying within the scatter.
+fn verdict(d: f64, se: f64) -> String {
     let c = CRITERION_PERCENT;
     match (d.abs() <= c, se <= c) {
         (true, true) => format!("within {c} %"),
@@ -190,21 +184,24 @@ mod tests {
 
     #[test]
     fn the_verdict_on_realizations_weighs_the_scatter() {
-        assert_eq!(realizations_verdict(1.0, 2.0), "within 3 %");
+        assert_eq!(verdict(1.0, 2.0), "within 3 %");
         // The quick box at 0.05 against 0.025 m/s: +0.2 % ± 4.6 %.
-        let v = realizations_verdict(0.2, 4.6);
+        let v = verdict(0.2, 4.6);
         assert!(
             v.starts_with("within 3 % on the means") && v.contains("not resolved"),
             "{v}"
         );
         // 0.1 against 0.05 m/s: −9.7 % ± 5.9 %, within two standard errors.
-        let v = realizations_verdict(-9.7, 5.9);
+        let v = verdict(-9.7, 5.9);
         assert!(
             v.starts_with("NOT within 3 %") && v.contains("not resolved"),
             "{v}"
         );
         // 0.2 against 0.1 m/s: +35 % ± 12 %, a resolved rate effect.
-        assert_eq!(realizations_verdict(35.0, 11.6), "NOT within 3 %");
+        assert_eq!(verdict(35.0, 11.6), "NOT within 3 %");
+        // A single pair: the plain criterion.
+        assert_eq!(verdict(2.9, 0.0), "within 3 %");
+        assert_eq!(verdict(-3.1, 0.0), "NOT within 3 %");
     }
 
     #[test]
