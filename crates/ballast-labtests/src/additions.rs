@@ -91,6 +91,13 @@ const FINES_GROWTH: (u64, u64) = (10, 200);
 /// While settling, the fines' step is at least this many test steps (by density scaling).
 pub const SETTLE_STEP_RATIO: f64 = 10.0;
 
+/// The fines are settled when, besides being slow, their unbalanced forces sum to less than
+/// this fraction of their weight. Speed alone does not tell a fine at rest from one that
+/// has just begun to fall from where it was placed (under local damping 0.7 a fine reaches
+/// the usual rest speed of 1 cm/s only after 3 ms of free fall); a falling fine's unbalanced
+/// force is its whole weight, a resting one's nearly zero.
+pub const SETTLED_UNBALANCED_FRACTION: f64 = 0.05;
+
 impl FinesInWorld {
     /// Fines `f` built as bodies from `first_body`; placed smaller than full size, their
     /// spheres are shrunk to the placed radii now and grown by [`FinesInWorld::grow`].
@@ -143,8 +150,9 @@ impl FinesInWorld {
     /// a grid) fixed, the step that of the fines alone (`safety_factor` of their critical
     /// step, 12 times the ballast's for coal; fines lighter than that, such as clay, are
     /// density-scaled to at least [`SETTLE_STEP_RATIO`] test steps), grown first when placed smaller, then
-    /// cycled until their mean speed is below `rest_speed_m_s` (checked every 100 steps, at
-    /// most `max_steps`). Placed in the middle of a void a fine falls at 0.3 g under local
+    /// cycled until their mean speed is below `rest_speed_m_s` and their unbalanced forces
+    /// below [`SETTLED_UNBALANCED_FRACTION`] of their weight (checked every 100 steps, at most
+    /// `max_steps`). Placed in the middle of a void a fine falls at 0.3 g under local
     /// damping 0.7: at the ballast's step this takes longer than the whole shear stage.
     /// Returns the steps taken, the mean speed reached, the step used and the mass scale
     /// (1 when none); the fines' masses, the world's step,
@@ -197,7 +205,9 @@ impl FinesInWorld {
                     if n.is_multiple_of(100) {
                         progress(n, max_steps);
                         speed = self.mean_speed_m_s(world);
-                        if speed < rest_speed_m_s {
+                        if speed < rest_speed_m_s
+                            && self.unbalanced_weight_fraction(world) < SETTLED_UNBALANCED_FRACTION
+                        {
                             break;
                         }
                     }
@@ -212,6 +222,23 @@ impl FinesInWorld {
         world.critical_dt_s = critical;
         world.dt_s = dt;
         settled
+    }
+
+    /// The fines' unbalanced forces (contacts and weight, last step) summed in magnitude, over
+    /// their weight: 1 for fines in free fall, near 0 for fines at rest on something.
+    pub fn unbalanced_weight_fraction(&self, world: &World) -> f64 {
+        let fines = self.first_body..self.first_body + self.count;
+        let g = world.gravity_m_s2.norm();
+        let unbalanced: f64 = world.bodies.force[fines.clone()]
+            .iter()
+            .map(|f| f.norm())
+            .sum();
+        let weight: f64 = world.bodies.mass[fines].iter().map(|m| m * g).sum();
+        if weight > 0.0 {
+            unbalanced / weight
+        } else {
+            0.0
+        }
     }
 
     /// Mean speed of the fines, m/s.

@@ -138,14 +138,13 @@ impl DirectShearTest {
         let mut extra = Vec::new();
         let mut defs = specimen.body_defs();
         let ballast_bodies = defs.len();
-        let mut fines_at = None;
-        if let Some(f) = fines {
-            extra.push(f.setup.material.clone());
-            let first = defs.len();
-            defs.extend(f.full_size_body_defs(1 + extra.len()));
-            fines_at = Some((first, f));
-        }
+        // The grid before the fines: multi-rate stepping needs the fines to be the last
+        // bodies. Materials keep their order (fines, then the grid).
         let grid = GridInWorld::for_scene(scene, specimen)?;
+        let fines_material = fines.map(|f| {
+            extra.push(f.setup.material.clone());
+            extra.len()
+        });
         let mut grid_at = None;
         if let Some(sg) = &grid {
             extra.push(sg.material.material.clone());
@@ -156,6 +155,12 @@ impl DirectShearTest {
             }
             defs.extend(gd);
             grid_at = Some(first);
+        }
+        let mut fines_at = None;
+        if let (Some(f), Some(material)) = (fines, fines_material) {
+            let first = defs.len();
+            defs.extend(f.full_size_body_defs(1 + material));
+            fines_at = Some((first, f));
         }
         let bw = BoxWorld {
             ballast,
@@ -345,9 +350,9 @@ impl DirectShearTest {
 
     /// From now on advance the fines on their own longer step (multi-rate stepping,
     /// [`ballast_solver::multirate`]): once every `[fouling] step_ratio` test steps, or with 0
-    /// the largest ratio within the test's safety factor of their critical step. Not with a
-    /// geogrid (its bodies follow the fines, and it has bonds): there the fines keep the
-    /// test's step. Returns the ratio in use (1: every step; none without fines).
+    /// the largest ratio within the test's safety factor of their critical step. With a
+    /// geogrid too: its bonds join grid spheres only, and its bodies come before the fines.
+    /// Returns the ratio in use (1: every step; none without fines).
     pub fn split_fines_step(&mut self) -> Result<Option<u32>, String> {
         let Some(f) = self.fines.as_ref() else {
             return Ok(None);
@@ -355,15 +360,14 @@ impl DirectShearTest {
         if let Some(m) = self.world.multirate() {
             return Ok(Some(m.ratio));
         }
-        let last = f.first_body + f.count == self.world.bodies.len();
-        if self.geogrid.is_some() || !last {
-            if f.step_ratio > 1 {
-                return Err(format!(
-                    "fouling.step_ratio = {}: fines on their own step need a specimen without a geogrid",
-                    f.step_ratio
-                ));
-            }
-            return Ok(Some(1));
+        if f.first_body + f.count != self.world.bodies.len() {
+            return Err(format!(
+                "fouling: the fines are bodies {}..{} of {}, not the last ones: they cannot \
+                 take their own step",
+                f.first_body,
+                f.first_body + f.count,
+                self.world.bodies.len()
+            ));
         }
         let ratio = match f.step_ratio {
             0 => {

@@ -310,3 +310,61 @@ fn a_fines_step_ratio_above_their_critical_step_is_refused() {
         "{e}"
     );
 }
+
+/// Fines beside a geogrid (seed 003: the grid–ballast interface in fouled ballast) take their
+/// own step too: the grid's bodies come before the fines, its bonds join grid spheres only,
+/// and the split world keeps every bond through settling and consolidation.
+#[test]
+fn fines_beside_a_geogrid_take_their_own_step() {
+    let grid_section = std::fs::read_to_string(scenes_dir().join("direct_shear_geogrid.toml"))
+        .unwrap()
+        .split("\n[geogrid]\n")
+        .nth(1)
+        .map(|s| format!("\n[geogrid]\n{s}"))
+        .unwrap();
+    let sc = scene(&|t| t.replace("vci_percent = 40.0", "vci_percent = 20.0") + &grid_section);
+    let spec = sc.geogrid_spec().unwrap().expect("the scene has a grid");
+    let grid = ballast_labtests::geogrid::Geogrid::generate(&spec).unwrap();
+    // The four layers of 5 mm spheres below the grid (at 39 mm, spheres up to 4 mm), the
+    // plate above it.
+    let mut specimen = small_sphere_specimen();
+    let top = grid
+        .spheres
+        .iter()
+        .map(|s| s.position_m[2] + s.radius_m)
+        .fold(0.0, f64::max);
+    assert!(top < 0.045, "grid top {top}");
+    specimen.plate_z_m = 0.046;
+    specimen.geogrid_positions_m = Some(grid.spheres.iter().map(|s| s.position_m).collect());
+    let mut test = DirectShearTest::new(&sc, &specimen).unwrap();
+    let (f, g) = (test.fines.clone().unwrap(), test.geogrid.clone().unwrap());
+    assert!(f.count > 100, "{} fines", f.count);
+    assert_eq!(
+        g.first_body + g.count,
+        f.first_body,
+        "the grid before the fines"
+    );
+    assert_eq!(
+        f.first_body + f.count,
+        test.world.bodies.len(),
+        "the fines last"
+    );
+    assert_eq!(
+        test.world.bodies.kind[f.first_body..]
+            .iter()
+            .filter(|k| **k != BodyKind::Fine)
+            .count(),
+        0
+    );
+    let bonds = test.world.bond_set().len();
+    assert!(bonds > 100, "{bonds} bonds");
+    test.settle_fines(0.02).unwrap();
+    test.consolidate(3000).unwrap();
+    let largest = test
+        .world
+        .largest_multirate_ratio(f.first_body, sc.test.safety_factor);
+    assert!(largest >= 2, "{largest}");
+    assert_eq!(test.fines_step_ratio(), largest, "split beside the grid");
+    assert_eq!(test.world.broken_bonds(), 0);
+    assert_eq!(test.world.bond_set().len(), bonds);
+}

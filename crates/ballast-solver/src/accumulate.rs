@@ -10,12 +10,12 @@ use ballast_contact::{ContactForce, ContactHistory, ContactKinematics, Overlap};
 use ballast_core::Vec3;
 use rayon::prelude::*;
 
-use crate::contacts::{ContactSet, PairOut, SIDE_J};
+use crate::contacts::{ContactSet, PairExtra, PairForce, PairOut, EXTRA, LIVE, SIDE_J, TOUCHING};
 use crate::integrate::BodyChunk;
 use crate::{SolverError, World};
 
 impl PairOut {
-    /// The result of a contact that touches this step.
+    /// The result of a sphere–wall contact that touches this step.
     #[inline]
     fn touching(f: &ContactForce, ov: &Overlap) -> Self {
         PairOut {
@@ -24,11 +24,16 @@ impl PairOut {
             moment: f.moment_on_j_n_m,
             damp_force: f.damping_force_on_j_n,
             friction: f.friction_dissipated_j,
-            normal_force: f.normal_force_n,
             depth: ov.depth_m,
             active: true,
         }
     }
+}
+
+/// Whether a law's result has a part beyond force, point, slip and depth.
+#[inline(always)]
+fn has_extra(f: &ContactForce) -> bool {
+    f.damping_force_on_j_n != Vec3::zeros() || f.moment_on_j_n_m != Vec3::zeros()
 }
 
 /// Pairs per parallel work item; fixed, so chunk sums do not depend on the thread count.
@@ -54,8 +59,8 @@ const WALL_CHUNK: usize = 512;
 pub(crate) struct ChunkStats {
     worst_fraction: f64,
     worst_pair: u32,
-    /// Some touching pair of the chunk carried a dashpot force.
-    dashpot: bool,
+    /// Some touching pair of the chunk carried a dashpot force or an extra moment.
+    extras: bool,
 }
 
 /// What the contacts (and gravity) of one body add up to this step.
@@ -65,20 +70,20 @@ pub(crate) struct BodyLoad {
     pub force: Vec3,
     /// Unbalanced torque about the centre of mass, N·m.
     pub torque: Vec3,
-    /// Dashpot part of force and torque (zero unless summed with `DASHPOTS`).
+    /// Dashpot part of force and torque (zero unless summed with `EXTRAS`).
     pub dashpot: (Vec3, Vec3),
     /// Slip energy booked to the body: half of each body–body contact, all of a wall contact, J.
     pub slip: f64,
 }
 
 /// Sum the touching incidences of body `k` (centre of mass `x`, weight `weight`) in list
-/// order. With `DASHPOTS = false` the dashpot parts are not read: the pair loop found none
-/// this step, so they are all zero.
+/// order. With `EXTRAS = false` the moments and dashpot parts are not read: the pair loop
+/// found none this step, so they are all zero.
 ///
 /// Slip energy is summed per body, then over bodies in fixed chunks: the total does not depend
 /// on which non-touching candidates the neighbour list happens to hold (restarts stay exact).
 #[inline(always)]
-pub(crate) fn body_load<const DASHPOTS: bool>(
+pub(crate) fn body_load<const EXTRAS: bool>(
     c: &ContactSet,
     k: usize,
     x: Vec3,
@@ -93,25 +98,29 @@ pub(crate) fn body_load<const DASHPOTS: bool>(
     for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
         let p = (e & !SIDE_J) as usize;
         // SAFETY: every incidence is the index of a pair of `c.pairs`
-        // (`ContactSet::rebuild_incidence`), and `live` and `out` are as long as that list:
-        // the callers assert `ContactSet::incidences_index_outputs` before the body sums.
-        // `live` equals `out[p].active` after the pair loop, and is dense.
-        if !unsafe { *c.live.get_unchecked(p) } {
+        // (`ContactSet::rebuild_incidence`), and `flags`, `out` and `extra` are as long as
+        // that list: the callers assert `ContactSet::incidences_index_outputs` before the
+        // body sums. `flags` is dense.
+        let flags = unsafe { *c.flags.get_unchecked(p) };
+        if flags & TOUCHING == 0 {
             continue;
         }
         let o = unsafe { c.out.get_unchecked(p) };
         let on_j = e & SIDE_J != 0;
-        let (fk, mk) = if on_j {
-            (o.force, o.moment)
-        } else {
-            (-o.force, -o.moment)
-        };
+        let fk = if on_j { o.force } else { -o.force };
         l.force += fk;
-        l.torque += (o.point - x).cross(&fk) + mk;
-        if DASHPOTS {
-            let dk = if on_j { o.damp_force } else { -o.damp_force };
+        if EXTRAS && flags & EXTRA != 0 {
+            let xp = unsafe { c.extra.get_unchecked(p) };
+            let (mk, dk) = if on_j {
+                (xp.moment, xp.damp_force)
+            } else {
+                (-xp.moment, -xp.damp_force)
+            };
+            l.torque += (o.point - x).cross(&fk) + mk;
             l.dashpot.0 += dk;
             l.dashpot.1 += (o.point - x).cross(&dk);
+        } else {
+            l.torque += (o.point - x).cross(&fk);
         }
         l.slip += 0.5 * o.friction;
     }
@@ -123,7 +132,7 @@ pub(crate) fn body_load<const DASHPOTS: bool>(
         let fk = -o.force;
         l.force += fk;
         l.torque += (o.point - x).cross(&fk) - o.moment;
-        if DASHPOTS {
+        if EXTRAS {
             l.dashpot.0 -= o.damp_force;
             l.dashpot.1 -= (o.point - x).cross(&o.damp_force);
         }
@@ -162,14 +171,14 @@ struct PairInputs<'a> {
 }
 
 /// The worst overlap of a set of chunks (fraction of the radius, pair index) and whether any
-/// pair carried a dashpot force.
+/// pair carried a dashpot force or an extra moment.
 fn fold_stats(stats: &[ChunkStats]) -> (f64, u32, bool) {
     let mut worst = (0.0, 0u32, false);
     for st in stats {
         if st.worst_fraction > worst.0 {
             worst = (st.worst_fraction, st.worst_pair, worst.2);
         }
-        worst.2 |= st.dashpot;
+        worst.2 |= st.extras;
     }
     worst
 }
@@ -202,10 +211,11 @@ impl PairInputs<'_> {
 }
 
 impl ChunkStats {
-    /// Book touching pair `slot`: its dashpot, and its overlap as a fraction of the radius.
+    /// Book touching pair `slot`: whether it has extra parts, and its overlap as a fraction of
+    /// the radius.
     #[inline(always)]
-    fn note(&mut self, f: &ContactForce, overlap_fraction: f64, slot: usize) {
-        self.dashpot |= f.damping_force_on_j_n != Vec3::zeros();
+    fn note(&mut self, extra: bool, overlap_fraction: f64, slot: usize) {
+        self.extras |= extra;
         if overlap_fraction > self.worst_fraction {
             self.worst_fraction = overlap_fraction;
             self.worst_pair = slot as u32;
@@ -232,20 +242,22 @@ fn sphere_pairs(
     let pairs = &c.pairs;
     c.out[range.clone()]
         .par_chunks_mut(CHUNK)
+        .zip(c.extra[range.clone()].par_chunks_mut(CHUNK))
         .zip(c.hist[range.clone()].par_chunks_mut(CHUNK))
-        .zip(c.live[range].par_chunks_mut(CHUNK))
+        .zip(c.flags[range].par_chunks_mut(CHUNK))
         .zip(stats.par_iter_mut())
         .enumerate()
-        .for_each(|(chunk, (((out, hist), live), stats_out))| {
+        .for_each(|(chunk, ((((out, extra), hist), flags), stats_out))| {
             let base = lo + chunk * CHUNK;
             // Kept local and stored once: neighbouring chunks' stats share cache lines.
             let mut st = ChunkStats::default();
             let pairs = &pairs[base..base + out.len()];
-            for (k, (((&(i, j), out), hist), live)) in pairs
+            for (k, ((((&(i, j), out), extra), hist), flags)) in pairs
                 .iter()
                 .zip(out.iter_mut())
+                .zip(extra.iter_mut())
                 .zip(hist.iter_mut())
-                .zip(live.iter_mut())
+                .zip(flags.iter_mut())
                 .enumerate()
             {
                 let (i, j) = (i as usize, j as usize);
@@ -261,16 +273,14 @@ fn sphere_pairs(
                     )
                 };
                 let Some(ov) = sphere_sphere(Vec3::from(xi), ri, Vec3::from(xj), rj) else {
-                    // Not touching: the slot must read as default; it already does
-                    // unless it was live.
-                    if *live {
-                        *out = PairOut::default();
+                    // Not touching: no result (its slots are not read without a flag), and
+                    // the next touch starts from rest.
+                    if *flags != 0 {
                         *hist = ContactHistory::default();
-                        *live = false;
+                        *flags = 0;
                     }
                     continue;
                 };
-                *live = true;
                 // SAFETY: as above.
                 let (bi, bj, mat_i, mat_j) = unsafe {
                     (
@@ -308,8 +318,23 @@ fn sphere_pairs(
                     dt_s: dt,
                 };
                 let f = w.force(mat_i * nm + mat_j, &kin, hist);
-                st.note(&f, ov.depth_m / ri.min(rj), base + k);
-                *out = PairOut::touching(&f, &ov);
+                let with_extra = has_extra(&f);
+                st.note(with_extra, ov.depth_m / ri.min(rj), base + k);
+                *out = PairForce {
+                    force: f.force_on_j_n,
+                    point: ov.point_m,
+                    friction: f.friction_dissipated_j,
+                    depth: ov.depth_m,
+                };
+                *flags = if with_extra {
+                    *extra = PairExtra {
+                        moment: f.moment_on_j_n_m,
+                        damp_force: f.damping_force_on_j_n,
+                    };
+                    LIVE | TOUCHING | EXTRA
+                } else {
+                    LIVE | TOUCHING
+                };
             }
             *stats_out = st;
         });
@@ -359,7 +384,7 @@ fn wall_pairs(
                 };
                 let idx = s.material[si] as usize * nm + wall.material as usize;
                 let f = w.force(idx, &kin, &mut hist[k]);
-                st.note(&f, ov.depth_m / r, base + k);
+                st.note(has_extra(&f), ov.depth_m / r, base + k);
                 out[k] = PairOut::touching(&f, &ov);
             }
             *stats_out = st;
@@ -387,7 +412,7 @@ impl World {
         let (nw, nw_fast) = (c.wall_pairs.len(), c.n_fast_wall.min(c.wall_pairs.len()));
         let scratch = &mut self.scratch;
         let mut worst = (0.0, 0u32, false);
-        let mut dashpots = false;
+        let mut extras = false;
         let mut take = |r: (f64, u32, bool), wall: bool| {
             if r.0 > worst.0 {
                 worst = (r.0, r.1, wall);
@@ -399,12 +424,12 @@ impl World {
             range: 0..n_fast,
             dt,
         };
-        dashpots |= take(sphere_pairs(&inputs, c, fast, pair_stats), false);
+        extras |= take(sphere_pairs(&inputs, c, fast, pair_stats), false);
         let fast = Span {
             range: 0..nw_fast,
             dt,
         };
-        dashpots |= take(wall_pairs(&inputs, &self.walls, c, fast, wall_stats), true);
+        extras |= take(wall_pairs(&inputs, &self.walls, c, fast, wall_stats), true);
         if outer && (n_fast < n || nw_fast < nw) {
             let slow = Span {
                 range: n_fast..n,
@@ -420,15 +445,15 @@ impl World {
                     wall_pairs(&inputs, &self.walls, c, slow_walls, wall_stats),
                     true,
                 );
-            scratch.slow_dashpots = slow;
+            scratch.slow_extras = slow;
         } else if outer {
-            scratch.slow_dashpots = false;
+            scratch.slow_extras = false;
         }
-        // The slow contacts' dashpot forces act until they are evaluated again.
-        dashpots |= scratch.slow_dashpots;
+        // The slow contacts' dashpot forces and moments act until they are evaluated again.
+        extras |= scratch.slow_extras;
         let (s, c) = (&self.spheres, &self.contacts);
 
-        self.scratch.dashpots = dashpots;
+        self.scratch.extras = extras;
 
         if worst.0 > self.max_overlap_fraction {
             let message = if worst.2 {
@@ -463,15 +488,18 @@ impl World {
     /// Sum every body's load into `bodies.force`/`torque` (and the dashpot parts into the
     /// scratch), for steps where bonds add their forces before the body pass; books the slip
     /// energy.
-    pub(crate) fn accumulate_forces(&mut self) {
-        if self.scratch.dashpots {
-            self.accumulate_forces_with::<true>();
+    /// Only the bodies that move this step ([`World::moving_bodies`]); the others keep the
+    /// load of their last step.
+    pub(crate) fn accumulate_forces(&mut self, outer: bool) {
+        let (active, _) = self.moving_bodies(outer);
+        if self.scratch.extras {
+            self.accumulate_forces_with::<true>(active);
         } else {
-            self.accumulate_forces_with::<false>();
+            self.accumulate_forces_with::<false>(active);
         }
     }
 
-    fn accumulate_forces_with<const DASHPOTS: bool>(&mut self) {
+    fn accumulate_forces_with<const EXTRAS: bool>(&mut self, active: usize) {
         let g = self.gravity_m_s2;
         let c = &self.contacts;
         assert!(c.incidences_index_outputs(), "contact lists out of step");
@@ -484,11 +512,11 @@ impl World {
         damp.resize(n, (Vec3::zeros(), Vec3::zeros()));
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
-        sums.resize(n.div_ceil(chunk_len), BodyChunk::default());
+        sums.resize(active.div_ceil(chunk_len), BodyChunk::default());
         (
-            b.force.par_chunks_mut(chunk_len),
-            b.torque.par_chunks_mut(chunk_len),
-            damp.par_chunks_mut(chunk_len),
+            b.force[..active].par_chunks_mut(chunk_len),
+            b.torque[..active].par_chunks_mut(chunk_len),
+            damp[..active].par_chunks_mut(chunk_len),
             sums.par_iter_mut(),
         )
             .into_par_iter()
@@ -498,7 +526,7 @@ impl World {
                 let mut slip = 0.0;
                 for i in 0..force.len() {
                     let k = base + i;
-                    let l = body_load::<DASHPOTS>(c, k, pos[k], g * mass[k]);
+                    let l = body_load::<EXTRAS>(c, k, pos[k], g * mass[k]);
                     force[i] = l.force;
                     torque[i] = l.torque;
                     damp[i] = l.dashpot;

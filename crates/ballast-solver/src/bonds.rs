@@ -124,7 +124,6 @@ impl World {
         parameters: BondParameters,
     ) -> Result<usize, SolverError> {
         parameters.validate().map_err(SolverError::Setup)?;
-        self.refuse_bonds_if_multirate()?;
         self.update_sphere_positions();
         self.push_bond(sphere_i, sphere_j, parameters)?;
         self.lower_critical_time_step_for_bonds();
@@ -140,7 +139,6 @@ impl World {
         parameters: BondParameters,
     ) -> Result<usize, SolverError> {
         parameters.validate().map_err(SolverError::Setup)?;
-        self.refuse_bonds_if_multirate()?;
         self.update_sphere_positions();
         let first = self.bonds.bonds.len();
         for &(i, j) in pairs {
@@ -153,15 +151,13 @@ impl World {
         Ok(first)
     }
 
-    /// Bonds and multi-rate stepping do not mix (a bond's stiffness is always there).
-    fn refuse_bonds_if_multirate(&self) -> Result<(), SolverError> {
-        match self.multirate {
-            Some(_) => Err(SolverError::Setup(
-                "bonds cannot be made in a multi-rate world (clear it with set_multirate(_, 1) first)"
-                    .into(),
-            )),
-            None => Ok(()),
-        }
+    /// The first sphere of `sphere_i`, `sphere_j` that is on a slow body of a multi-rate
+    /// world: a bond's stiffness acts every step, so it may join fast bodies only.
+    pub(crate) fn slow_bond_sphere(&self, sphere_i: usize, sphere_j: usize) -> Option<usize> {
+        let mr = self.multirate?;
+        [sphere_i, sphere_j]
+            .into_iter()
+            .find(|&k| self.spheres.body[k] >= mr.first_slow_body)
     }
 
     /// Add one bond (sphere positions up to date, parameters checked).
@@ -179,6 +175,13 @@ impl World {
                     "bond: {name} = {k} does not exist ({n} spheres)"
                 )));
             }
+        }
+        if let Some(k) = self.slow_bond_sphere(sphere_i, sphere_j) {
+            return Err(SolverError::Setup(format!(
+                "bond: sphere {k} is on a slow body of multi-rate stepping (bodies {}..): \
+                 bonds may join fast bodies only (clear the split with set_multirate(_, 1) first)",
+                self.multirate.map_or(0, |m| m.first_slow_body)
+            )));
         }
         if s.body[sphere_i] == s.body[sphere_j] {
             return Err(SolverError::Setup(format!(

@@ -13,7 +13,7 @@ use ballast_core::{Material, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::bonds::BondSet;
-use crate::contacts::{ContactSet, PairOut};
+use crate::contacts::{ContactSet, PairOut, EXTRA, TOUCHING};
 use crate::world::Scratch;
 use crate::{Bodies, EnergyLedger, Spheres, Wall, World};
 
@@ -41,6 +41,16 @@ pub struct WorldState {
     touching: Vec<((u32, u32), PairOut)>,
     touching_walls: Vec<((u32, u32), PairOut)>,
     multirate: Option<crate::MultiRate>,
+}
+
+/// The touching sphere pairs of `c` with their whole results.
+fn touching_pairs(c: &ContactSet) -> Vec<((u32, u32), PairOut)> {
+    c.pairs
+        .iter()
+        .zip(c.out.iter().zip(&c.extra).zip(&c.flags))
+        .filter(|(_, ((_, _), &flags))| flags & TOUCHING != 0)
+        .map(|(k, ((o, x), &flags))| (*k, PairOut::of_sphere_pair(o, x, flags)))
+        .collect()
 }
 
 fn touching(keys: &[(u32, u32)], out: &[PairOut]) -> Vec<((u32, u32), PairOut)> {
@@ -90,7 +100,7 @@ impl World {
             domain_m: self.domain_m,
             max_overlap_fraction: self.max_overlap_fraction,
             bonds: self.bonds.clone(),
-            touching: touching(&self.contacts.pairs, &self.contacts.out),
+            touching: touching_pairs(&self.contacts),
             touching_walls: touching(&self.contacts.wall_pairs, &self.contacts.wall_out),
             multirate: self.multirate,
         }
@@ -129,20 +139,20 @@ impl World {
         let c = &mut w.contacts;
         c.ensure_live();
         let slow = c.slow_sphere;
-        for k in scatter(
-            &saved,
-            &c.pairs,
-            |p| ContactSet::order_key(slow, p),
-            &mut c.out,
-        ) {
-            c.live[k] = true;
+        let key = |p: &(u32, u32)| ContactSet::order_key(slow, p);
+        for (pair, o) in &saved {
+            if let Ok(k) = c.pairs.binary_search_by_key(&key(pair), key) {
+                (c.out[k], c.extra[k], c.flags[k]) = o.into_sphere_pair();
+            }
         }
         scatter(&saved_walls, &c.wall_pairs, |p| *p, &mut c.wall_out);
-        // Whether a standing slow contact carries a dashpot force (saved with its result).
-        let any_damped =
-            |o: &[PairOut]| o.iter().any(|o| o.active && o.damp_force != Vec3::zeros());
-        w.scratch.slow_dashpots = any_damped(&c.out[c.n_fast.min(c.out.len())..])
-            || any_damped(&c.wall_out[c.n_fast_wall.min(c.wall_out.len())..]);
+        // Whether a standing slow contact carries a dashpot force or a moment (saved with
+        // its result).
+        let n_fast = c.n_fast.min(c.flags.len());
+        w.scratch.slow_extras = c.flags[n_fast..].iter().any(|f| f & EXTRA != 0)
+            || c.wall_out[c.n_fast_wall.min(c.wall_out.len())..]
+                .iter()
+                .any(|o| o.active && (o.damp_force != Vec3::zeros() || o.moment != Vec3::zeros()));
         w
     }
 }
@@ -151,7 +161,8 @@ impl ContactSet {
     /// After deserialising: this step's outputs are not saved, so size them to the lists.
     fn restore_outputs(&mut self) {
         self.out.clear();
-        self.out.resize(self.pairs.len(), PairOut::default());
+        self.extra.clear();
+        self.flags.clear();
         self.wall_out.clear();
         self.wall_out
             .resize(self.wall_pairs.len(), PairOut::default());

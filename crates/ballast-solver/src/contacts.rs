@@ -12,7 +12,42 @@ use crate::walls::Wall;
 /// Marks the `j` side of a pair in an incidence list.
 pub(crate) const SIDE_J: u32 = 1 << 31;
 
-/// This step's result for one candidate pair (zero when not touching).
+/// Flags of a sphere pair (`ContactSet::flags`): its `hist` or result may differ from the
+/// default.
+pub(crate) const LIVE: u8 = 1;
+/// The pair touched at its last evaluation: its `PairForce` is that evaluation's result.
+pub(crate) const TOUCHING: u8 = 2;
+/// Its `PairExtra` holds that evaluation's moment and dashpot force (else both are zero and
+/// the slot is stale).
+pub(crate) const EXTRA: u8 = 4;
+
+/// What the per-body sums read of a touching sphere pair: one cache line.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(align(64))]
+pub(crate) struct PairForce {
+    /// Force on `j`, N.
+    pub force: Vec3,
+    /// Contact point, m.
+    pub point: Vec3,
+    /// Energy dissipated by slip in this contact this step, J.
+    pub friction: f64,
+    /// Overlap depth, m.
+    pub depth: f64,
+}
+
+/// The parts of a sphere pair's result that the linear law without dashpots leaves at zero,
+/// stored apart and only when one is not (flag `EXTRA`), so the common contact writes and
+/// reads one cache line instead of two.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct PairExtra {
+    /// Extra moment on `j`, N·m.
+    pub moment: Vec3,
+    /// Dashpot part of `force`, N.
+    pub damp_force: Vec3,
+}
+
+/// This step's whole result for one candidate pair (zero when not touching): the record of
+/// every sphere–wall pair, and of a touching sphere pair in a saved state.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[repr(align(128))]
 pub(crate) struct PairOut {
@@ -22,8 +57,6 @@ pub(crate) struct PairOut {
     pub point: Vec3,
     /// Extra moment on `j`, N·m.
     pub moment: Vec3,
-    /// Normal force, N; 0 when not in contact.
-    pub normal_force: f64,
     /// Dashpot part of `force`, N.
     pub damp_force: Vec3,
     /// Energy dissipated by slip in this contact this step, J.
@@ -34,19 +67,62 @@ pub(crate) struct PairOut {
     pub active: bool,
 }
 
+impl PairOut {
+    /// The whole record of sphere pair with result `f`, extra parts `x` and flags `flags`.
+    pub fn of_sphere_pair(f: &PairForce, x: &PairExtra, flags: u8) -> Self {
+        let x = if flags & EXTRA != 0 {
+            *x
+        } else {
+            PairExtra::default()
+        };
+        PairOut {
+            force: f.force,
+            point: f.point,
+            moment: x.moment,
+            damp_force: x.damp_force,
+            friction: f.friction,
+            depth: f.depth,
+            active: flags & TOUCHING != 0,
+        }
+    }
+
+    /// Split into a sphere pair's result, extra parts and flags.
+    pub fn into_sphere_pair(self) -> (PairForce, PairExtra, u8) {
+        let f = PairForce {
+            force: self.force,
+            point: self.point,
+            friction: self.friction,
+            depth: self.depth,
+        };
+        let x = PairExtra {
+            moment: self.moment,
+            damp_force: self.damp_force,
+        };
+        let mut flags = if self.active { LIVE | TOUCHING } else { 0 };
+        if x != PairExtra::default() {
+            flags |= EXTRA;
+        }
+        (f, x, flags)
+    }
+}
+
 /// Candidate pairs with their history and forces.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub(crate) struct ContactSet {
     /// Sphere pairs (i < j), sorted.
     pub pairs: Vec<(u32, u32)>,
     pub hist: Vec<ContactHistory>,
+    /// Per sphere pair: the result of its last evaluation (valid with flag `TOUCHING`).
     #[serde(skip)]
-    pub out: Vec<PairOut>,
-    /// Per sphere pair: `out` or `hist` may differ from the default (after the pair loop of a
-    /// step: exactly `out[k].active`). A dense byte array, so the loops skip the (many) pairs
-    /// that do not touch without reading or writing their large `PairOut`.
+    pub out: Vec<PairForce>,
+    /// Per sphere pair: moment and dashpot force of its last evaluation (valid with `EXTRA`).
     #[serde(skip)]
-    pub live: Vec<bool>,
+    pub extra: Vec<PairExtra>,
+    /// Per sphere pair: `LIVE | TOUCHING | EXTRA` (after the pair loop of a step `LIVE` and
+    /// `TOUCHING` are both set exactly for the pairs that touch). A dense byte array, so the
+    /// loops skip the (many) pairs that do not touch without reading their results.
+    #[serde(skip)]
+    pub flags: Vec<u8>,
     /// Sphere–wall pairs (sphere, wall), sorted.
     pub wall_pairs: Vec<(u32, u32)>,
     pub wall_hist: Vec<ContactHistory>,
@@ -79,6 +155,10 @@ pub(crate) struct ContactSet {
     scratch_pairs: Vec<(u32, u32)>,
     #[serde(skip)]
     scratch_out: Vec<PairOut>,
+    #[serde(skip)]
+    scratch_slots: Vec<Option<usize>>,
+    #[serde(skip)]
+    scratch_carry: Vec<(PairForce, PairExtra, u8)>,
 }
 
 impl Default for ContactSet {
@@ -87,7 +167,8 @@ impl Default for ContactSet {
             pairs: Vec::new(),
             hist: Vec::new(),
             out: Vec::new(),
-            live: Vec::new(),
+            extra: Vec::new(),
+            flags: Vec::new(),
             wall_pairs: Vec::new(),
             wall_hist: Vec::new(),
             wall_out: Vec::new(),
@@ -103,6 +184,8 @@ impl Default for ContactSet {
             scratch_hist: Vec::new(),
             scratch_pairs: Vec::new(),
             scratch_out: Vec::new(),
+            scratch_slots: Vec::new(),
+            scratch_carry: Vec::new(),
         }
     }
 }
@@ -137,32 +220,43 @@ impl ContactSet {
             &mut self.scratch_hist,
         );
         std::mem::swap(&mut self.hist, &mut self.scratch_hist);
+        // The slow pairs' results, extra parts and flags follow their pairs; the fast pairs
+        // start the step with no result, flagged live when they carry a history.
         let old_fast = self.n_fast.min(self.pairs.len());
-        merge_by_key(
+        carried_slots(
             &self.pairs[old_fast..],
-            &self.out[old_fast.min(self.out.len())..],
             &split[n_fast..],
             key,
-            PairOut::default(),
-            &mut self.scratch_out,
+            &mut self.scratch_slots,
         );
-        self.out.clear();
-        self.out.resize(n_fast, PairOut::default());
-        self.out.extend_from_slice(&self.scratch_out);
+        let carry = &mut self.scratch_carry;
+        carry.clear();
+        carry.extend(self.scratch_slots.iter().map(|&o| {
+            let o = o.map(|o| o + old_fast);
+            match o {
+                Some(o) if o < self.out.len() && o < self.extra.len() && o < self.flags.len() => {
+                    (self.out[o], self.extra[o], self.flags[o])
+                }
+                _ => (PairForce::default(), PairExtra::default(), 0),
+            }
+        }));
+        // Fast slots are read only once the pair loop has flagged them (`TOUCHING`, `EXTRA`),
+        // so their stale values are kept rather than cleared.
+        self.out.resize(n_fast, PairForce::default());
+        self.out.extend(carry.iter().map(|c| c.0));
+        self.extra.resize(n_fast, PairExtra::default());
+        self.extra.extend(carry.iter().map(|c| c.1));
+        self.flags.clear();
+        self.flags.extend(self.hist[..n_fast].iter().map(|h| {
+            if *h != ContactHistory::default() {
+                LIVE
+            } else {
+                0
+            }
+        }));
+        self.flags.extend(carry.iter().map(|c| c.2));
         std::mem::swap(&mut self.pairs, &mut self.scratch_pairs);
         self.n_fast = n_fast;
-        self.refresh_live();
-    }
-
-    /// `live` from `hist` and `out`.
-    fn refresh_live(&mut self) {
-        self.live.clear();
-        self.live.extend(
-            self.hist
-                .iter()
-                .zip(&self.out)
-                .map(|(h, o)| *h != ContactHistory::default() || o.active),
-        );
     }
 
     /// The order of the pair list: fast pairs (no slow sphere) first, each part sorted.
@@ -171,26 +265,21 @@ impl ContactSet {
     }
 
     /// Set the first slow sphere (`u32::MAX`: none) and put the lists in its order, keeping
-    /// every history and result. The incidence lists must be rebuilt after it.
+    /// every history, result and flag. The incidence lists must be rebuilt after it.
     pub fn set_slow_sphere(&mut self, slow_sphere: u32) {
         if slow_sphere == self.slow_sphere {
             return;
         }
-        self.out.resize(self.pairs.len(), PairOut::default());
-        let mut e: Vec<((u32, u32), ContactHistory, PairOut)> = self
-            .pairs
-            .iter()
-            .zip(&self.hist)
-            .zip(&self.out)
-            .map(|((p, h), o)| (*p, *h, *o))
-            .collect();
-        e.sort_unstable_by_key(|x| Self::order_key(slow_sphere, &x.0));
+        self.ensure_live();
+        let mut e: Vec<(usize, (u32, u32))> = self.pairs.iter().copied().enumerate().collect();
+        e.sort_unstable_by_key(|x| Self::order_key(slow_sphere, &x.1));
         self.slow_sphere = slow_sphere;
-        self.n_fast = e.partition_point(|x| x.0 .1 < slow_sphere);
-        self.pairs = e.iter().map(|x| x.0).collect();
-        self.hist = e.iter().map(|x| x.1).collect();
-        self.out = e.iter().map(|x| x.2).collect();
-        self.refresh_live();
+        self.n_fast = e.partition_point(|x| x.1 .1 < slow_sphere);
+        self.pairs = e.iter().map(|x| x.1).collect();
+        self.hist = e.iter().map(|x| self.hist[x.0]).collect();
+        self.out = e.iter().map(|x| self.out[x.0]).collect();
+        self.extra = e.iter().map(|x| self.extra[x.0]).collect();
+        self.flags = e.iter().map(|x| self.flags[x.0]).collect();
         self.n_fast_wall = self.wall_pairs.partition_point(|&(s, _)| s < slow_sphere);
     }
 
@@ -198,28 +287,30 @@ impl ContactSet {
     /// by both bodies; it must not be booked again while their results stand.
     pub fn slip_booked(&mut self) {
         let n_fast = self.n_fast.min(self.out.len());
-        for (o, &live) in self.out[n_fast..].iter_mut().zip(&self.live[n_fast..]) {
-            if live {
+        for (o, &flags) in self.out[n_fast..].iter_mut().zip(&self.flags[n_fast..]) {
+            if flags & TOUCHING != 0 {
                 o.friction = 0.0;
             }
         }
     }
 
-    /// Make `out` and `live` match `pairs` (after a restore that did not set them).
+    /// Make `out`, `extra` and `flags` match `pairs` (after a restore that did not set them):
+    /// no results, live where a history is carried.
     pub fn ensure_live(&mut self) {
-        if self.out.len() != self.pairs.len() {
+        let n = self.pairs.len();
+        if self.out.len() != n || self.extra.len() != n || self.flags.len() != n {
             self.out.clear();
-            self.out.resize(self.pairs.len(), PairOut::default());
-            self.live.clear();
-        }
-        if self.live.len() != self.pairs.len() {
-            self.live.clear();
-            self.live.extend(
-                self.out
-                    .iter()
-                    .zip(&self.hist)
-                    .map(|(o, h)| o.active || *h != ContactHistory::default()),
-            );
+            self.out.resize(n, PairForce::default());
+            self.extra.clear();
+            self.extra.resize(n, PairExtra::default());
+            self.flags.clear();
+            self.flags.extend(self.hist.iter().map(|h| {
+                if *h != ContactHistory::default() {
+                    LIVE
+                } else {
+                    0
+                }
+            }));
         }
     }
 
@@ -269,12 +360,15 @@ impl ContactSet {
         self.pair_spheres == n_spheres
     }
 
-    /// Whether every sphere-pair incidence indexes `live` and `out`: the incidences were built
-    /// from the current pair list and both are as long as it. The per-body sums read them
-    /// unchecked after asserting this once.
+    /// Whether every sphere-pair incidence indexes `flags`, `out` and `extra`: the incidences
+    /// were built from the current pair list and all three are as long as it. The per-body
+    /// sums read them unchecked after asserting this once.
     pub fn incidences_index_outputs(&self) -> bool {
         let n = self.pairs.len();
-        self.incidence_pairs == n && self.live.len() == n && self.out.len() == n
+        self.incidence_pairs == n
+            && self.flags.len() == n
+            && self.out.len() == n
+            && self.extra.len() == n
     }
 
     /// Rebuild both incidence lists from the pair lists.
@@ -365,6 +459,25 @@ fn merge_by_key<E: Copy, O: Ord, V: Copy>(
         } else {
             out.push(fresh);
         }
+    }
+}
+
+/// For each entry of `new`, the index of the same entry in `old` (both sorted by `key`), if
+/// it is there.
+fn carried_slots<E, O: Ord>(
+    old: &[E],
+    new: &[E],
+    key: impl Fn(&E) -> O,
+    out: &mut Vec<Option<usize>>,
+) {
+    out.clear();
+    let mut o = 0;
+    for e in new {
+        let k = key(e);
+        while o < old.len() && key(&old[o]) < k {
+            o += 1;
+        }
+        out.push((o < old.len() && key(&old[o]) == k).then_some(o));
     }
 }
 

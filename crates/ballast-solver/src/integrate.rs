@@ -277,33 +277,40 @@ impl World {
     /// without bonds: nothing else adds to a body's force between the two).
     /// Between the outer steps of a multi-rate world (`outer` false) only the fast bodies.
     pub(crate) fn accumulate_and_integrate(&mut self, outer: bool) -> Result<(), SolverError> {
-        let n = self.bodies.len();
-        let (active, first_slow) = match self.multirate {
-            Some(mr) if outer => (n, mr.first_slow_body as usize),
-            Some(mr) => (mr.first_slow_body as usize, n),
-            None => (n, n),
-        };
-        if self.scratch.dashpots {
+        let (active, first_slow) = self.moving_bodies(outer);
+        if self.scratch.extras {
             self.body_pass::<true, true>(active, first_slow)
         } else {
             self.body_pass::<true, false>(active, first_slow)
         }
     }
 
-    /// Advance every body under `bodies.force`/`torque` as summed by `accumulate_forces` (and
-    /// added to by bonds).
-    pub(crate) fn integrate(&mut self) -> Result<(), SolverError> {
+    /// The bodies a step advances: `..active`, those from `first_slow` on by the slow step.
+    /// Between the outer steps of a multi-rate world (`outer` false) only the fast bodies.
+    pub(crate) fn moving_bodies(&self, outer: bool) -> (usize, usize) {
         let n = self.bodies.len();
-        if self.scratch.dashpots {
-            self.body_pass::<false, true>(n, n)
+        match self.multirate {
+            Some(mr) if outer => (n, mr.first_slow_body as usize),
+            Some(mr) => (mr.first_slow_body as usize, n),
+            None => (n, n),
+        }
+    }
+
+    /// Advance the bodies of this step ([`World::moving_bodies`]) under `bodies.force`/
+    /// `torque` as summed by `accumulate_forces` (and added to by bonds).
+    pub(crate) fn integrate(&mut self, outer: bool) -> Result<(), SolverError> {
+        let (active, first_slow) = self.moving_bodies(outer);
+        if self.scratch.extras {
+            self.body_pass::<false, true>(active, first_slow)
         } else {
-            self.body_pass::<false, false>(n, n)
+            self.body_pass::<false, false>(active, first_slow)
         }
     }
 
     /// The body pass. `SUM_LOADS`: sum each body's load here (and store it in
     /// `bodies.force`/`torque`) instead of reading it from there. `DASHPOTS`: some contact
-    /// carried a dashpot force this step, so their work is booked. Bodies `..active` are
+    /// carried a dashpot force or an extra moment this step, so both are summed and the
+    /// dashpots' work is booked. Bodies `..active` are
     /// advanced, those from `first_slow` on by the slow step of a multi-rate world.
     fn body_pass<const SUM_LOADS: bool, const DASHPOTS: bool>(
         &mut self,

@@ -16,8 +16,8 @@
 //!   and on the slow body as one kick of `ratio`·Δt, so momentum is exchanged exactly;
 //! - slow bodies are advanced on the outer steps only, by one leapfrog step of `ratio`·Δt.
 //!
-//! Slow bodies must be the last bodies (their spheres the last spheres) and the world
-//! without bonds. The step `ratio`·Δt must stay below the slow bodies' own critical step
+//! Slow bodies must be the last bodies (their spheres the last spheres) and carry no bond
+//! (bonds, evaluated every step, may join fast bodies: a geogrid among fines). The step `ratio`·Δt must stay below the slow bodies' own critical step
 //! (their mass on the stiffest pair they can meet, [`crate::timestep`]); it is checked when
 //! set and at every step. With `ratio` = 1 nothing changes: [`World::set_multirate`] then
 //! clears the split, and results are bit-identical to a world that never had one.
@@ -104,7 +104,7 @@ impl World {
 
     /// Advance bodies `first_slow_body..` once every `ratio` steps (see the module text);
     /// `ratio` = 1 clears the split. Refused, with the reason, when the slow bodies are not
-    /// the last ones, the world has bonds, or `ratio`·Δt is above their critical step.
+    /// the last ones, a bond joins one of them, or `ratio`·Δt is above their critical step.
     pub fn set_multirate(&mut self, first_slow_body: usize, ratio: u32) -> Result<(), SolverError> {
         let setup = |m: String| Err(SolverError::Setup(m));
         if ratio == 0 {
@@ -123,8 +123,16 @@ impl World {
                 .rebuild_incidence(&self.spheres.body, self.bodies.len());
             return Ok(());
         }
-        if !self.bonds.is_empty() {
-            return setup("multi-rate stepping is not available in a world with bonds".into());
+        if let Some(b) = self.bonds.bonds().iter().find(|b| {
+            [b.sphere_i, b.sphere_j]
+                .iter()
+                .any(|&s| self.spheres.body[s as usize] as usize >= first_slow_body)
+        }) {
+            return setup(format!(
+                "multi-rate: bond {}–{} joins a slow body (bodies {first_slow_body}..): bonds may \
+                 join fast bodies only",
+                b.sphere_i, b.sphere_j
+            ));
         }
         let first_slow_sphere = self.bodies.spheres[first_slow_body].0;
         let tail_only = self.spheres.body[first_slow_sphere as usize..]

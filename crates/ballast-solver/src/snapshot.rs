@@ -31,10 +31,12 @@ impl World {
     pub fn snapshot_contacts(&self) -> Vec<ContactRecord> {
         let (c, s) = (&self.contacts, &self.spheres);
         let mut out = Vec::new();
-        for (k, o) in c.out.iter().enumerate() {
-            if !o.active {
+        for (k, (o, x)) in c.out.iter().zip(&c.extra).enumerate() {
+            let flags = c.flags[k];
+            if flags & crate::contacts::TOUCHING == 0 {
                 continue;
             }
+            let o = &crate::contacts::PairOut::of_sphere_pair(o, x, flags);
             let (i, j) = c.pairs[k];
             let d = Vec3::from(s.pos[j as usize]) - Vec3::from(s.pos[i as usize]);
             let n = if d.norm() > 0.0 {

@@ -6,7 +6,7 @@ use ballast_core::{Material, Vec3};
 
 use crate::bodies::push_body;
 use crate::bonds::BondSet;
-use crate::contacts::ContactSet;
+use crate::contacts::{ContactSet, TOUCHING};
 use crate::timestep::{critical_time_step, resolve, TimeStep};
 use crate::{Bodies, BodyDef, EnergyLedger, SolverError, Spheres, Wall, WallDef};
 
@@ -190,10 +190,10 @@ pub(crate) struct Scratch {
     /// Dashpot force and torque on each body this step (only on steps with bonds, where the
     /// loads are summed before the body pass).
     pub damp: Vec<(Vec3, Vec3)>,
-    /// Some contact carried a dashpot force this step.
-    pub dashpots: bool,
+    /// Some contact carried a dashpot force or an extra moment this step.
+    pub extras: bool,
     /// Some slow contact of a multi-rate world carried one at its last evaluation.
-    pub slow_dashpots: bool,
+    pub slow_extras: bool,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -276,14 +276,14 @@ impl World {
         self.sum_wall_forces();
         if self.bonds.is_empty() {
             self.accumulate_and_integrate(outer)?;
-            if outer && self.multirate.is_some() {
-                self.contacts.slip_booked();
-            }
         } else {
             // Bonds add to the summed loads before any body moves.
-            self.accumulate_forces();
+            self.accumulate_forces(outer);
             self.apply_bond_forces();
-            self.integrate()?;
+            self.integrate(outer)?;
+        }
+        if outer && self.multirate.is_some() {
+            self.contacts.slip_booked();
         }
         self.move_walls();
         self.step += 1;
@@ -474,8 +474,14 @@ impl World {
         }
         let mut strain = 0.0;
         let nm = self.materials.len();
-        for (k, out) in self.contacts.out.iter().enumerate() {
-            if out.active {
+        for (k, (out, flags)) in self
+            .contacts
+            .out
+            .iter()
+            .zip(&self.contacts.flags)
+            .enumerate()
+        {
+            if flags & TOUCHING != 0 {
                 let (a, c) = self.contacts.pairs[k];
                 let idx = self.spheres.material[a as usize] as usize * nm
                     + self.spheres.material[c as usize] as usize;
@@ -522,8 +528,16 @@ impl World {
         }
         let c = &self.contacts;
         let (mut total, mut n) = (0.0, 0usize);
-        for o in c.out.iter().chain(c.wall_out.iter()).filter(|o| o.active) {
-            total += o.force.norm();
+        let touching = c
+            .out
+            .iter()
+            .zip(&c.flags)
+            .filter(|(_, &f)| f & TOUCHING != 0);
+        for o in touching
+            .map(|(o, _)| o.force)
+            .chain(c.wall_out.iter().filter(|o| o.active).map(|o| o.force))
+        {
+            total += o.norm();
             n += 1;
         }
         if n == 0 || free == 0 {

@@ -80,6 +80,18 @@ fn momentum(w: &World) -> (Vec3, f64) {
     (p, scale)
 }
 
+/// The momentum of `w` is `p0`, to the round-off of a few thousand force sums: 1e-12 of the
+/// momentum in play (`scale`).
+fn assert_momentum_kept(w: &World, p0: Vec3, scale: f64) {
+    let (p, _) = momentum(w);
+    assert!(
+        (p - p0).norm() <= 1e-12 * scale,
+        "step {}: ΔP = {:e}, scale {scale:e}",
+        w.step,
+        (p - p0).norm()
+    );
+}
+
 fn bits(w: &World) -> Vec<u64> {
     let b = &w.bodies;
     (0..b.len())
@@ -137,14 +149,7 @@ fn momentum_is_exchanged_exactly_at_every_outer_step() {
             w.invalidate_contact_lists();
         }
         if w.step.is_multiple_of(ratio as u64) {
-            let (p, _) = momentum(&w);
-            // Round-off of a few thousand force sums: 1e-12 of the momentum in play.
-            assert!(
-                (p - p0).norm() <= 1e-12 * scale,
-                "step {}: ΔP = {:e}, scale {scale:e}",
-                w.step,
-                (p - p0).norm()
-            );
+            assert_momentum_kept(&w, p0, scale);
             checked += 1;
         }
     }
@@ -277,15 +282,20 @@ fn a_restart_between_outer_steps_is_bit_identical() {
         w.set_multirate(30, ratio).unwrap();
         w
     };
-    let mut whole = build();
-    let mut first = build();
+    restart_keeps_the_bits(&build, 1500);
+}
+
+/// Two copies of `build()` run 737 steps (not a multiple of the ratio); one is saved and
+/// restored; both run `then` more steps and must agree to the bit, the slip ledger too.
+fn restart_keeps_the_bits(build: &dyn Fn() -> World, then: usize) {
+    let (mut whole, mut first) = (build(), build());
     for _ in 0..737 {
         whole.step().unwrap();
         first.step().unwrap();
     }
     assert_ne!(first.step % first.multirate().unwrap().ratio as u64, 0);
     let mut resumed = World::from_state(first.save_state());
-    for _ in 0..1500 {
+    for _ in 0..then {
         whole.step().unwrap();
         resumed.step().unwrap();
     }
@@ -329,13 +339,7 @@ fn bad_splits_are_refused_with_the_reason() {
     let e = w.set_multirate(500, 2).unwrap_err().to_string();
     assert!(e.contains("past the last body"), "{e}");
     w.set_multirate(10, 2).unwrap();
-    let p = ballast_contact::bond::BondParameters {
-        radius_multiplier: 1.0,
-        normal_stiffness_pa_m: 1e9,
-        shear_stiffness_pa_m: 1e9,
-        normal_strength_pa: 1e6,
-        shear_strength_pa: 1e6,
-    };
+    let p = weak_bond();
     let e = w.bond(10, 11, p).unwrap_err().to_string();
     assert!(e.contains("multi-rate"), "{e}");
 }
@@ -379,4 +383,109 @@ fn the_energy_ledger_closes_with_friction_booked_once() {
         plain.abs() < split.abs().max(0.01),
         "one step drifts {plain:e}"
     );
+}
+
+/// A parallel bond of 1e9 Pa/m, strong to 1 MPa.
+fn weak_bond() -> ballast_contact::bond::BondParameters {
+    ballast_contact::bond::BondParameters {
+        radius_multiplier: 1.0,
+        normal_stiffness_pa_m: 1e9,
+        shear_stiffness_pa_m: 1e9,
+        normal_strength_pa: 1e6,
+        shear_strength_pa: 1e6,
+    }
+}
+
+/// Bonds that never break, between rocks `2k` and `2k + 1` (fast bodies), wherever they are:
+/// each starts unstressed at its present length.
+fn bond_rock_pairs(w: &mut World, rocks: usize) {
+    let p = ballast_contact::bond::BondParameters {
+        normal_strength_pa: 1e15,
+        shear_strength_pa: 1e15,
+        ..weak_bond()
+    };
+    let pairs: Vec<(usize, usize)> = (0..rocks / 2).map(|k| (2 * k, 2 * k + 1)).collect();
+    w.bond_pairs(&pairs, p).unwrap();
+    w.set_time_step(TimeStep::SafetyFactor(0.2)).unwrap();
+}
+
+/// A geogrid among fines: bonds between fast bodies keep the split. Momentum is exchanged
+/// exactly at the outer steps with the bonds' forces in the sums, ratio 1 is still the plain
+/// bonded world, a restart between outer steps keeps the bits, and a bond to a slow body is
+/// refused either way round.
+#[test]
+fn bonds_between_fast_bodies_keep_the_split() {
+    let build = |ratio: Option<u32>| {
+        let mut w = cloud(30, 400, 0.044, 9).build().unwrap();
+        bond_rock_pairs(&mut w, 30);
+        if let Some(r) = ratio {
+            let r = if r == 0 {
+                w.largest_multirate_ratio(30, 0.2)
+            } else {
+                r
+            };
+            w.set_multirate(30, r).unwrap();
+        }
+        w
+    };
+    // Ratio 1 with bonds: the plain bonded world, to the bit.
+    let (mut plain, mut one) = (build(None), build(Some(1)));
+    for _ in 0..400 {
+        plain.step().unwrap();
+        one.step().unwrap();
+    }
+    assert_eq!(bits(&plain), bits(&one));
+
+    let mut w = build(Some(0));
+    let ratio = w.multirate().unwrap().ratio;
+    assert!(ratio >= 5, "the test needs a real split: ratio {ratio}");
+    let (p0, scale) = momentum(&w);
+    for _ in 0..3000 {
+        w.step().unwrap();
+        if w.step.is_multiple_of(ratio as u64) {
+            assert_momentum_kept(&w, p0, scale);
+        }
+    }
+    // The bonds carried load: without them the rocks would not stay this close.
+    let stretched = w
+        .snapshot_bonds()
+        .iter()
+        .filter(|b| b.normal_force_n != 0.0)
+        .count();
+    assert!(stretched >= 10, "{stretched} of 15 bonds loaded");
+
+    // A restart between outer steps keeps the bits, the slip booked once.
+    restart_keeps_the_bits(&|| build(Some(0)), 1200);
+
+    // A bond to a fine: refused in the split world, and a split under such a bond too.
+    let p = weak_bond();
+    let e = w.bond(0, 30, p).unwrap_err().to_string();
+    assert!(e.contains("sphere 30 is on a slow body"), "{e}");
+    let mut plain = build(None);
+    plain.bond(1, 31, p).unwrap();
+    let e = plain.set_multirate(30, 2).unwrap_err().to_string();
+    assert!(e.contains("bond 1–31 joins a slow body"), "{e}");
+}
+
+/// The ledger closes in a split world with bonds, the slip booked once per evaluation (the
+/// bonded path sums the loads apart from the body pass).
+#[test]
+fn the_energy_ledger_closes_with_bonds_in_a_split_world() {
+    let mut b = cloud(40, 600, 0.049, 8);
+    b.materials = materials(0.0, 0.3);
+    let mut w = b.build().unwrap();
+    bond_rock_pairs(&mut w, 40);
+    let r = w.largest_multirate_ratio(40, 0.2);
+    w.set_multirate(40, r).unwrap();
+    let e0 = w.energy().balance_j();
+    for _ in 0..6000 {
+        w.step().unwrap();
+    }
+    let e = w.energy();
+    let (drift, friction) = ((e.balance_j() - e0) / e0, e.friction_dissipated_j / e0);
+    eprintln!("ledger drift with bonds: {drift:.2e}; friction {friction:.2}");
+    assert!(friction > 0.05, "friction must matter: {friction}");
+    // As for the unbonded split world (see the test above): booking the slip at every step
+    // would add far more than 2 %.
+    assert!(drift.abs() < 0.02, "ledger drift {drift:e}");
 }
