@@ -346,14 +346,26 @@ fn consolidated(
         bar.finish();
         r?
     };
-    if let Some((n, speed, dt, mass_scale)) = settled {
-        let scaled = if mass_scale > 1.0 {
-            format!(" (fines {mass_scale:.1} times heavier while settling)")
+    if let Some(s) = settled {
+        let scaled = if s.mass_scale > 1.0 {
+            format!(" (fines {:.1} times heavier while settling)", s.mass_scale)
         } else {
             String::new()
         };
+        let (touching, _) = test.fines_state().unwrap_or((0.0, 0.0));
+        let how = if s.at_cap {
+            format!("not yet at rest after {} steps", s.steps)
+        } else {
+            format!("settled in {} steps", s.steps)
+        };
+        let cap = if s.at_cap { " (the 0.4 s cap)" } else { "" };
         eprintln!(
-            "fines settled with the ballast held in {n} steps of {dt:.2e} s{scaled}: mean speed {speed:.1e} m/s, {:.0} % below the shear plane, {:.0} s",
+            "fines {how} of {:.2e} s with the ballast held{cap}{scaled}: mean speed {:.1e} m/s, \
+             unbalanced force {:.1} % of their weight, {:.0} % touching something, {:.0} % below the shear plane, {:.0} s",
+            s.step_s,
+            s.mean_speed_m_s,
+            100.0 * s.unbalanced_weight_fraction,
+            100.0 * touching,
             100.0 * test.fines_below_shear_plane().unwrap_or(0.0),
             stage.elapsed().as_secs_f64()
         );

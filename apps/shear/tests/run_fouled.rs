@@ -33,7 +33,8 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
     assert!(fines > 1000, "{fines} fines");
     assert!(
         stderr.contains("fines at the start of shearing")
-            && stderr.contains("fines settled with the ballast held"),
+            && stderr.contains("with the ballast held")
+            && stderr.contains("% of their weight"),
         "{stderr}"
     );
     assert_eq!(s["ballast_friction"].as_f64().unwrap(), 0.8, "fines keep μ");

@@ -91,6 +91,24 @@ const FINES_GROWTH: (u64, u64) = (10, 200);
 /// While settling, the fines' step is at least this many test steps (by density scaling).
 pub const SETTLE_STEP_RATIO: f64 = 10.0;
 
+/// What [`FinesInWorld::settle`] came to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FinesSettling {
+    /// Steps taken (growth included).
+    pub steps: u64,
+    /// Mean speed of the fines at the end, m/s.
+    pub mean_speed_m_s: f64,
+    /// Their unbalanced forces over their weight at the end
+    /// ([`FinesInWorld::unbalanced_weight_fraction`]).
+    pub unbalanced_weight_fraction: f64,
+    /// The step used, s.
+    pub step_s: f64,
+    /// The fines' mass scale while settling (1: none).
+    pub mass_scale: f64,
+    /// Stopped by the time cap rather than at rest.
+    pub at_cap: bool,
+}
+
 /// The fines are settled when, besides being slow, their unbalanced forces sum to less than
 /// this fraction of their weight. Speed alone does not tell a fine at rest from one that
 /// has just begun to fall from where it was placed (under local damping 0.7 a fine reaches
@@ -154,9 +172,8 @@ impl FinesInWorld {
     /// below [`SETTLED_UNBALANCED_FRACTION`] of their weight (checked every 100 steps, at most
     /// `max_steps`). Placed in the middle of a void a fine falls at 0.3 g under local
     /// damping 0.7: at the ballast's step this takes longer than the whole shear stage.
-    /// Returns the steps taken, the mean speed reached, the step used and the mass scale
-    /// (1 when none); the fines' masses, the world's step,
-    /// critical step and fixed bodies are restored.
+    /// Returns what the settling came to ([`FinesSettling`]); the fines' masses, the world's
+    /// step, critical step and fixed bodies are restored.
     pub fn settle(
         &mut self,
         world: &mut World,
@@ -164,7 +181,7 @@ impl FinesInWorld {
         max_time_s: f64,
         rest_speed_m_s: f64,
         progress: &mut dyn FnMut(u64, u64),
-    ) -> Result<(u64, f64, f64, f64), String> {
+    ) -> Result<FinesSettling, String> {
         let fines = self.first_body..self.first_body + self.count;
         let was_fixed = world.bodies.fixed.clone();
         for (k, f) in world.bodies.fixed.iter_mut().enumerate() {
@@ -197,6 +214,7 @@ impl FinesInWorld {
                 let mut n = self.grow(world)?;
                 let max_steps = n + ((max_time_s / world.dt_s) as u64).min(100_000);
                 let mut speed = self.mean_speed_m_s(world);
+                let mut unbalanced = self.unbalanced_weight_fraction(world);
                 while n < max_steps {
                     world
                         .step()
@@ -205,14 +223,21 @@ impl FinesInWorld {
                     if n.is_multiple_of(100) {
                         progress(n, max_steps);
                         speed = self.mean_speed_m_s(world);
-                        if speed < rest_speed_m_s
-                            && self.unbalanced_weight_fraction(world) < SETTLED_UNBALANCED_FRACTION
-                        {
+                        // Weighed with the masses of the settling (force and weight scale alike).
+                        unbalanced = self.unbalanced_weight_fraction(world);
+                        if speed < rest_speed_m_s && unbalanced < SETTLED_UNBALANCED_FRACTION {
                             break;
                         }
                     }
                 }
-                Ok((n, speed, world.dt_s, mass_scale))
+                Ok(FinesSettling {
+                    steps: n,
+                    mean_speed_m_s: speed,
+                    unbalanced_weight_fraction: unbalanced,
+                    step_s: world.dt_s,
+                    mass_scale,
+                    at_cap: n >= max_steps,
+                })
             });
         world.bodies.fixed = was_fixed;
         for (k, (m, i)) in fines.zip(saved_mass) {

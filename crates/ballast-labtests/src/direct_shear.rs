@@ -8,7 +8,7 @@ use ballast_solver::timestep::TimeStep;
 use ballast_solver::{World, WorldState};
 use serde::{Deserialize, Serialize};
 
-use crate::additions::{FinesInWorld, GridInWorld, SceneFines};
+use crate::additions::{FinesInWorld, FinesSettling, GridInWorld, SceneFines};
 use crate::prepare::{pair_kn, plate_contacts};
 use crate::scene::DirectShearScene;
 use crate::specimen::{BoxWorld, Specimen};
@@ -499,13 +499,10 @@ impl DirectShearTest {
 
     /// Let the fines settle with the ballast held ([`FinesInWorld::settle`]: at most
     /// `max_time_s` of simulated time, until their mean speed is below 5 % of the shear
-    /// velocity: a few percolate down through the skeleton for much longer and finish in
-    /// the consolidation). Returns the steps taken, the mean speed reached, the step used, s,
-    /// and the fines' mass scale while settling; none without fines.
-    pub fn settle_fines(
-        &mut self,
-        max_time_s: f64,
-    ) -> Result<Option<(u64, f64, f64, f64)>, String> {
+    /// velocity and they are carried: a few percolate down through the skeleton for much
+    /// longer and finish in the consolidation). Returns what the settling came to; none
+    /// without fines.
+    pub fn settle_fines(&mut self, max_time_s: f64) -> Result<Option<FinesSettling>, String> {
         self.settle_fines_with_progress(max_time_s, &mut |_, _| {})
     }
 
@@ -514,7 +511,7 @@ impl DirectShearTest {
         &mut self,
         max_time_s: f64,
         progress: &mut dyn FnMut(u64, u64),
-    ) -> Result<Option<(u64, f64, f64, f64)>, String> {
+    ) -> Result<Option<FinesSettling>, String> {
         let Some(f) = self.fines.as_mut() else {
             return Ok(None);
         };

@@ -33,7 +33,7 @@ pub mod scene;
 mod specimen;
 pub mod vci;
 
-pub use additions::{FinesInWorld, GridInWorld, SceneFines, SceneGrid};
+pub use additions::{FinesInWorld, FinesSettling, GridInWorld, SceneFines, SceneGrid};
 pub use direct_shear::{d50_m, inertial_number, DirectShearSaved, DirectShearTest, ShearState};
 pub use fines::{place_fines, FinesError, FinesOptions, FinesPlacement};
 pub use fouling::{ballast_friction_for_vci, FoulingModel};

@@ -154,7 +154,9 @@ fn fines_settle_into_the_voids_with_the_ballast_held_still() {
     let z0 = height(&test);
     let (touching0, _) = test.fines_state().unwrap();
     let mass_before = test.world.bodies.mass.clone();
-    let (steps, speed, settle_dt, mass_scale) = test.settle_fines(0.4).unwrap().unwrap();
+    let settled = test.settle_fines(0.4).unwrap().unwrap();
+    let (steps, speed) = (settled.steps, settled.mean_speed_m_s);
+    let (settle_dt, mass_scale) = (settled.step_s, settled.mass_scale);
     // The step is the fines' own: 0.25 of a coal fine's translational bound 2·√(m/k) with
     // k ≈ 1.27e4 N/m, m = 1280·(4/3)π(1.5 mm)³, unless that is under SETTLE_STEP_RATIO test
     // steps (here set by 12 mm spheres at kn 0.52e8 N/m): then the fines are made heavier
@@ -172,6 +174,12 @@ fn fines_settle_into_the_voids_with_the_ballast_held_still() {
     assert!(
         speed < 0.05 * 0.2 || steps > (0.4 / settle_dt) as u64,
         "{speed}"
+    );
+    // Settled means carried too: their unbalanced forces under 5 % of their weight (a fine in
+    // free fall carries its whole weight unbalanced).
+    assert!(
+        settled.at_cap || settled.unbalanced_weight_fraction < 0.05,
+        "{settled:?}"
     );
     // The ballast was held: not a bit of it moved; the world's step is the test's again.
     assert_eq!(&test.world.bodies.pos[..f.first_body], &ballast_before[..]);
@@ -227,7 +235,8 @@ fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
     let dt = test.world.dt_s;
     let z = |t: &DirectShearTest| mean_fines_height_m(t, &fines);
     let z0 = z(&test);
-    let (steps, _, settle_dt, mass_scale) = test.settle_fines(0.05).unwrap().unwrap();
+    let settled = test.settle_fines(0.05).unwrap().unwrap();
+    let (steps, settle_dt, mass_scale) = (settled.steps, settled.step_s, settled.mass_scale);
     // A clay grain (0.6 mm, 2700 kg/m³) on kn 1.27e4 N/m has its own step under 10 test
     // steps: it is made heavier so that the settling step is 10 test steps (to round-off).
     assert!(mass_scale > 1.0, "{mass_scale}");
