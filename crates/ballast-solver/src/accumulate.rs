@@ -562,7 +562,54 @@ impl World {
 
 #[cfg(test)]
 mod tests {
-    use super::body_chunk;
+    use super::{body_chunk, body_load};
+    use crate::contacts::{ContactSet, PairExtra, PairForce, EXTRA, LIVE, TOUCHING};
+    use ballast_core::Vec3;
+
+    /// The extra parts of a pair (moment, dashpot) are read only when flagged: a slot left
+    /// from an earlier evaluation must not reach the sums, a flagged one must, with opposite
+    /// signs on the two bodies.
+    #[test]
+    fn extra_parts_count_only_when_flagged() {
+        let mut c = ContactSet::default();
+        c.adopt_pairs(&[(0, 1)], 2);
+        c.ensure_live();
+        c.rebuild_incidence(&[0, 1], 2);
+        assert!(c.incidences_index_outputs());
+        let (f, point) = (Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
+        c.out[0] = PairForce {
+            force: f,
+            point,
+            friction: 2.0,
+            depth: 1e-3,
+        };
+        c.extra[0] = PairExtra {
+            moment: Vec3::new(5.0, 6.0, 7.0),
+            damp_force: Vec3::new(0.5, 0.0, 0.0),
+        };
+        c.flags[0] = LIVE | TOUCHING;
+        let on_j = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        assert_eq!(on_j.force, f);
+        assert_eq!(on_j.torque, point.cross(&f));
+        assert_eq!(on_j.dashpot, (Vec3::zeros(), Vec3::zeros()));
+        assert_eq!(on_j.slip, 1.0);
+        c.flags[0] |= EXTRA;
+        let on_j = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        let on_i = body_load::<true>(&c, 0, Vec3::zeros(), Vec3::zeros());
+        assert_eq!(on_j.torque, point.cross(&f) + Vec3::new(5.0, 6.0, 7.0));
+        assert_eq!(on_j.dashpot.0, Vec3::new(0.5, 0.0, 0.0));
+        assert_eq!(on_i.force, -f);
+        assert_eq!(on_i.torque, -(point.cross(&f) + Vec3::new(5.0, 6.0, 7.0)));
+        assert_eq!(on_i.dashpot.0, Vec3::new(-0.5, 0.0, 0.0));
+        // Without `EXTRAS` (no pair had extra parts this step) they are not read at all.
+        let plain = body_load::<false>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        assert_eq!(plain.torque, point.cross(&f));
+        // A pair that no longer touches adds nothing, whatever its slots hold.
+        c.flags[0] = LIVE;
+        let gone = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        assert_eq!(gone.force, Vec3::zeros());
+        assert_eq!(gone.slip, 0.0);
+    }
 
     #[test]
     fn body_chunks_split_small_tests_and_keep_large_worlds_coarse() {
