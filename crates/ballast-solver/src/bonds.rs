@@ -151,13 +151,16 @@ impl World {
         Ok(first)
     }
 
-    /// The first sphere of `sphere_i`, `sphere_j` that is on a slow body of a multi-rate
-    /// world: a bond's stiffness acts every step, so it may join fast bodies only.
-    pub(crate) fn slow_bond_sphere(&self, sphere_i: usize, sphere_j: usize) -> Option<usize> {
-        let mr = self.multirate?;
-        [sphere_i, sphere_j]
+    /// The first of `spheres` that is on a body from `first_slow_body` on: a bond's stiffness
+    /// acts every step, so a bond may join fast bodies of a multi-rate world only.
+    pub(crate) fn sphere_on_slow_body(
+        &self,
+        spheres: [usize; 2],
+        first_slow_body: usize,
+    ) -> Option<usize> {
+        spheres
             .into_iter()
-            .find(|&k| self.spheres.body[k] >= mr.first_slow_body)
+            .find(|&k| self.spheres.body[k] as usize >= first_slow_body)
     }
 
     /// Add one bond (sphere positions up to date, parameters checked).
@@ -176,12 +179,15 @@ impl World {
                 )));
             }
         }
-        if let Some(k) = self.slow_bond_sphere(sphere_i, sphere_j) {
-            return Err(SolverError::Setup(format!(
-                "bond: sphere {k} is on a slow body of multi-rate stepping (bodies {}..): \
-                 bonds may join fast bodies only (clear the split with set_multirate(_, 1) first)",
-                self.multirate.map_or(0, |m| m.first_slow_body)
-            )));
+        if let Some(mr) = self.multirate {
+            let first_slow = mr.first_slow_body as usize;
+            if let Some(k) = self.sphere_on_slow_body([sphere_i, sphere_j], first_slow) {
+                return Err(SolverError::Setup(format!(
+                    "bond: sphere {k} is on a slow body of multi-rate stepping (bodies \
+                     {first_slow}..): bonds may join fast bodies only (clear the split with \
+                     set_multirate(_, 1) first)"
+                )));
+            }
         }
         if s.body[sphere_i] == s.body[sphere_j] {
             return Err(SolverError::Setup(format!(

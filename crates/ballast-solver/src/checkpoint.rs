@@ -61,21 +61,13 @@ fn touching(keys: &[(u32, u32)], out: &[PairOut]) -> Vec<((u32, u32), PairOut)> 
         .collect()
 }
 
-/// Put saved forces back into the slots of the rebuilt lists (both in the order of `order`).
-fn scatter<O: Ord>(
-    saved: &[((u32, u32), PairOut)],
+/// The slot of `key` in `keys`, both in the order of `order`.
+fn slot_of<O: Ord>(
     keys: &[(u32, u32)],
+    key: &(u32, u32),
     order: impl Fn(&(u32, u32)) -> O,
-    out: &mut [PairOut],
-) -> Vec<usize> {
-    let mut slots = Vec::with_capacity(saved.len());
-    for (key, o) in saved {
-        if let Ok(k) = keys.binary_search_by_key(&order(key), &order) {
-            out[k] = *o;
-            slots.push(k);
-        }
-    }
-    slots
+) -> Option<usize> {
+    keys.binary_search_by_key(&order(key), &order).ok()
 }
 
 impl World {
@@ -141,11 +133,15 @@ impl World {
         let slow = c.slow_sphere;
         let key = |p: &(u32, u32)| ContactSet::order_key(slow, p);
         for (pair, o) in &saved {
-            if let Ok(k) = c.pairs.binary_search_by_key(&key(pair), key) {
+            if let Some(k) = slot_of(&c.pairs, pair, key) {
                 (c.out[k], c.extra[k], c.flags[k]) = o.into_sphere_pair();
             }
         }
-        scatter(&saved_walls, &c.wall_pairs, |p| *p, &mut c.wall_out);
+        for (pair, o) in &saved_walls {
+            if let Some(k) = slot_of(&c.wall_pairs, pair, |p| *p) {
+                c.wall_out[k] = *o;
+            }
+        }
         // Whether a standing slow contact carries a dashpot force or a moment (saved with
         // its result).
         let n_fast = c.n_fast.min(c.flags.len());

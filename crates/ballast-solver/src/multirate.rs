@@ -17,7 +17,8 @@
 //! - slow bodies are advanced on the outer steps only, by one leapfrog step of `ratio`·Δt.
 //!
 //! Slow bodies must be the last bodies (their spheres the last spheres) and carry no bond
-//! (bonds, evaluated every step, may join fast bodies: a geogrid among fines). The step `ratio`·Δt must stay below the slow bodies' own critical step
+//! (bonds, evaluated every step, may join fast bodies: a geogrid among fines). The step
+//! `ratio`·Δt must stay below the slow bodies' own critical step
 //! (their mass on the stiffest pair they can meet, [`crate::timestep`]); it is checked when
 //! set and at every step. With `ratio` = 1 nothing changes: [`World::set_multirate`] then
 //! clears the split, and results are bit-identical to a world that never had one.
@@ -124,9 +125,8 @@ impl World {
             return Ok(());
         }
         if let Some(b) = self.bonds.bonds().iter().find(|b| {
-            [b.sphere_i, b.sphere_j]
-                .iter()
-                .any(|&s| self.spheres.body[s as usize] as usize >= first_slow_body)
+            let ends = [b.sphere_i as usize, b.sphere_j as usize];
+            self.sphere_on_slow_body(ends, first_slow_body).is_some()
         }) {
             return setup(format!(
                 "multi-rate: bond {}–{} joins a slow body (bodies {first_slow_body}..): bonds may \
