@@ -94,6 +94,7 @@ fn material() -> Material {
         ks_n_m: BODY_K,
         friction: FRICTION,
         damping_ratio: 0.0,
+        rolling_friction: 0.0,
     }
 }
 

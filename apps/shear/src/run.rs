@@ -78,6 +78,10 @@ pub struct RunArgs {
     /// allows; 1: every step, as the ballast; overrides fouling.step_ratio).
     #[arg(long)]
     pub fines_step_ratio: Option<u32>,
+    /// With coal or clay fines: their rolling friction μ_r (PFC3D's rolling-resistance
+    /// linear law; 0 by default, as in the seeds; overrides fouling.<preset>.rolling_friction).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fines_rolling_friction: Option<f64>,
     /// With fines: also lower the ballast friction by VCI (seed 001's proposed method, the
     /// fines coating the rock; overrides fouling.coating).
     #[arg(long)]
@@ -125,6 +129,17 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
             Some(f) if f.model == "fines" => f.step_ratio = r,
             _ => return Err("--fines-step-ratio needs fines (--fouling coal|clay --vci V)".into()),
         }
+    }
+    if let Some(mu_r) = args.fines_rolling_friction {
+        let section = scene
+            .fouling
+            .as_mut()
+            .filter(|f| f.model == "fines")
+            .and_then(|f| f.overrides_mut())
+            .ok_or(
+                "--fines-rolling-friction needs coal or clay fines (--fouling coal|clay --vci V)",
+            )?;
+        section.rolling_friction = Some(mu_r);
     }
     if args.no_geogrid {
         match scene.geogrid.as_mut().filter(|g| g.enabled) {

@@ -99,6 +99,34 @@ fn bad_fouling_fields_are_named() {
             "--fines-step-ratio",
         ),
         (
+            "cli_rolling",
+            Box::new(|t| t),
+            vec![
+                "--fouling",
+                "reduced-friction",
+                "--fines-rolling-friction",
+                "0.3",
+            ],
+            "--fines-rolling-friction",
+        ),
+        (
+            "cli_rolling_negative",
+            Box::new(|t| t),
+            vec!["--fines-rolling-friction", "-0.2"],
+            "rolling_friction",
+        ),
+        (
+            "rolling_negative",
+            Box::new(|t| {
+                t.replace(
+                    "void_ratio = 0.707",
+                    "void_ratio = 0.707\nrolling_friction = -1",
+                )
+            }),
+            vec![],
+            "fouling.coal: material 'fines-coal': rolling_friction",
+        ),
+        (
             "coating_type",
             Box::new(|t| {
                 t.replace(

@@ -62,6 +62,8 @@ fn rect(center: Vec3, normal: Vec3, u: Vec3, hu: f64, hv: f64, material: usize) 
             normal,
             u,
             half_extents: [hu, hv],
+            // the faces of a steel box: nothing passes through them
+            one_sided: true,
         },
         material,
         velocity_m_s: Vec3::zeros(),

@@ -5,10 +5,12 @@
 //!
 //! - [`broad_phase`]: candidate sphere pairs for strongly polydisperse packings (multilevel grid
 //!   with Verlet lists and a skin).
-//! - [`narrow`]: sphere–sphere, sphere–plane and sphere–rectangle overlap, normal and point.
+//! - [`narrow`]: sphere–sphere, sphere–plane and sphere–rectangle overlap (two-sided plates or
+//!   one-sided faces), normal and point.
 //! - [`laws`]: contact laws, one file each, behind the [`laws::ContactLaw`] trait and the
-//!   [`laws::Law`] registry; [`laws::PairParameters`] combines two materials (stiffnesses in
-//!   series, the smaller friction).
+//!   [`laws::Law`] registry (PFC3D `linear` and `rrlinear`, the latter with rolling
+//!   resistance); [`laws::PairParameters`] combines two materials (stiffnesses in series, the
+//!   smaller friction, the larger rolling friction).
 //!
 //! Sign convention everywhere: the normal `n` points from body `i` to body `j` (or to the wall);
 //! a law returns the force **on `j`** (the force on `i` is its opposite).

@@ -45,8 +45,8 @@ pub enum WallGeometry {
         /// Unit normal toward the bodies.
         normal: Vec3,
     },
-    /// Finite rectangle (a two-sided plate): centre, unit normal, unit in-plane axis `u`,
-    /// half extents along `u` and `normal × u`.
+    /// Finite rectangle: centre, unit normal, unit in-plane axis `u`, half extents along `u`
+    /// and `normal × u`. Two-sided (a thin plate) unless `one_sided`.
     Rectangle {
         /// Centre, m.
         center: Vec3,
@@ -56,6 +56,12 @@ pub enum WallGeometry {
         u: Vec3,
         /// Half extents along `u` and `normal × u`, m.
         half_extents: [f64; 2],
+        /// The face of a solid behind it (a box wall): a sphere pressed until its centre is
+        /// behind the face, within the extents, is still pushed back to the front, with
+        /// depth r − s (s < 0 its centre's height above the face), instead of out through the
+        /// back as from a thin plate. Soft fines under ballast are pressed that far.
+        #[serde(default)]
+        one_sided: bool,
     },
 }
 
@@ -100,6 +106,7 @@ impl WallGeometry {
                 normal,
                 u,
                 half_extents,
+                ..
             } => {
                 let v = normal.cross(&u);
                 let d = x - center;
@@ -116,12 +123,29 @@ impl WallGeometry {
         let (depth, normal) = match *self {
             WallGeometry::Plane { point, normal } => (r - (x - point).dot(&normal), -normal),
             WallGeometry::Rectangle {
-                normal: wn, center, ..
+                normal: wn,
+                center,
+                u,
+                half_extents,
+                one_sided,
             } => {
                 // Farther from the plate's plane than r: apart, whatever the closest point (most
                 // candidates of a box end here, without the clamped projection).
-                if (x - center).dot(&wn).abs() >= r {
+                let height = (x - center).dot(&wn);
+                if height.abs() >= r {
                     return None;
+                }
+                if one_sided && height < 0.0 {
+                    let d = x - center;
+                    let within = d.dot(&u).abs() <= half_extents[0]
+                        && d.dot(&wn.cross(&u)).abs() <= half_extents[1];
+                    if within {
+                        return Some(Overlap {
+                            depth_m: r - height,
+                            normal: -wn,
+                            point_m: x - wn * (0.5 * (r + height)),
+                        });
+                    }
                 }
                 let q = self.closest_point(x);
                 let d = q - x;
@@ -165,6 +189,7 @@ mod tests {
             normal: Vec3::z(),
             u: Vec3::x(),
             half_extents: [1.0, 0.5],
+            one_sided: false,
         };
         let o = w.overlap(Vec3::new(0.2, 0.1, 0.05), 0.1).unwrap();
         assert!((o.depth_m - 0.05).abs() < 1e-12);

@@ -22,6 +22,11 @@ pub struct Material {
     /// Critical damping ratio ζ of the contact dashpots (0 = none).
     #[serde(default)]
     pub damping_ratio: f64,
+    /// Rolling friction coefficient μ_r of PFC3D's rolling-resistance linear law (0 = none,
+    /// the seeds' choice). A pair where either side has μ_r > 0 uses that law unless the scene
+    /// names another.
+    #[serde(default)]
+    pub rolling_friction: f64,
 }
 
 impl Material {
@@ -39,6 +44,7 @@ impl Material {
             ("ks_n_m", self.ks_n_m),
             ("friction", self.friction),
             ("damping_ratio", self.damping_ratio),
+            ("rolling_friction", self.rolling_friction),
         ];
         for (f, v) in fields {
             if !v.is_finite() {
@@ -59,6 +65,12 @@ impl Material {
         }
         if self.friction < 0.0 {
             return bad("friction", &format!("must be ≥ 0 (got {})", self.friction));
+        }
+        if self.rolling_friction < 0.0 {
+            return bad(
+                "rolling_friction",
+                &format!("must be ≥ 0 (got {})", self.rolling_friction),
+            );
         }
         if !(0.0..1.0).contains(&self.damping_ratio) {
             return bad(
@@ -81,6 +93,7 @@ mod tests {
             ks_n_m: 1e6,
             friction: 0.5,
             damping_ratio: 0.0,
+            rolling_friction: 0.0,
         }
     }
     #[test]
@@ -90,5 +103,9 @@ mod tests {
         m.kn_n_m = -1.0;
         let e = m.validate().unwrap_err().to_string();
         assert!(e.contains("kn_n_m") && e.contains("glass"), "{e}");
+        m.kn_n_m = 1e6;
+        m.rolling_friction = -0.1;
+        let e = m.validate().unwrap_err().to_string();
+        assert!(e.contains("rolling_friction") && e.contains("glass"), "{e}");
     }
 }

@@ -161,6 +161,7 @@ impl GeogridMaterial {
                 ks_n_m: 5.91e6,
                 friction: 0.47,
                 damping_ratio: 0.0,
+                rolling_friction: 0.0,
             },
             bond: BondParameters {
                 radius_multiplier: 0.5,

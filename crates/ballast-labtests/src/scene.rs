@@ -80,6 +80,9 @@ pub struct MaterialSection {
     /// Critical damping ratio of the contact dashpots.
     #[serde(default)]
     pub damping_ratio: f64,
+    /// Rolling friction μ_r (PFC3D's rolling-resistance linear law; 0 = none).
+    #[serde(default)]
+    pub rolling_friction: f64,
 }
 
 /// `[test]`: the shear stage.
@@ -360,5 +363,6 @@ fn material(name: &str, m: &MaterialSection) -> Material {
         ks_n_m: m.ks_n_m,
         friction: m.friction,
         damping_ratio: m.damping_ratio,
+        rolling_friction: m.rolling_friction,
     }
 }

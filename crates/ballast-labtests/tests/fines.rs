@@ -75,6 +75,7 @@ fn solver_spheres(sp: &Specimen) -> Vec<(Vec3, f64)> {
             ks_n_m: 5.2e7,
             friction: 0.8,
             damping_ratio: 0.0,
+            rolling_friction: 0.0,
         }],
         bodies: sp.body_defs(),
         time_step: TimeStep::SafetyFactor(0.2),

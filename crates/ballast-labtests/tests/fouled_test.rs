@@ -222,6 +222,37 @@ fn reduced_friction_sets_the_table_value_in_the_world() {
 }
 
 #[test]
+fn rolling_friction_of_the_fines_reaches_their_contacts_only() {
+    use ballast_contact::Law;
+    let sc = scene(&|t| {
+        t.replace(
+            "void_ratio = 0.707",
+            "void_ratio = 0.707\nrolling_friction = 0.3",
+        )
+    });
+    let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let w = &test.world;
+    let f = test.fines.clone().unwrap();
+    let fine = w.bodies.material[f.first_body] as usize;
+    let rock = w.bodies.material[0] as usize;
+    assert_eq!(w.materials[fine].rolling_friction, 0.3);
+    assert_eq!(w.materials[rock].rolling_friction, 0.0);
+    assert_eq!(w.pair_law(fine, fine), Law::RollingLinear);
+    assert_eq!(w.pair_law(fine, rock), Law::RollingLinear);
+    assert_eq!(w.pair_parameters(rock, fine).rolling_friction, 0.3);
+    assert_eq!(w.pair_law(rock, rock), Law::Linear);
+    // the rolling stiffness shortens the fines' own critical step, by at most √(6/3.5)
+    // (a sphere against a wall, docs/physics.md)
+    let plain = DirectShearTest::new(&scene(&|t| t), &specimen()).unwrap();
+    let own = |t: &DirectShearTest| t.world.critical_time_step_of(f.first_body);
+    let ratio = own(&plain) / own(&test);
+    assert!(
+        ratio > 1.01 && ratio <= (6.0f64 / 3.5).sqrt() + 1e-12,
+        "{ratio}"
+    );
+}
+
+#[test]
 fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
     let sc = scene(&|t| {
         t.replace("vci_percent = 40.0", "vci_percent = 5.0")

@@ -5,8 +5,9 @@
 //! The per-body sum ([`body_load`]) is called from the body pass of `integrate.rs`, so a body's
 //! load is summed and used while its state is in cache, in one sweep over the bodies.
 
+use ballast_contact::laws::linear::LinearLaw;
 use ballast_contact::narrow::sphere_sphere;
-use ballast_contact::{ContactForce, ContactHistory, ContactKinematics, Overlap};
+use ballast_contact::{ContactForce, ContactHistory, ContactKinematics, Law, Overlap};
 use ballast_core::Vec3;
 use rayon::prelude::*;
 
@@ -208,6 +209,27 @@ impl PairInputs<'_> {
     ) -> ContactForce {
         self.laws[idx].force(&self.params[idx], kin, hist)
     }
+
+    /// [`Self::force`] where every pair is known to use the linear law: the loop then holds
+    /// that law alone (the dispatch over laws cost 2 % of a step's instructions).
+    #[inline(always)]
+    fn force_of<const ALL_LINEAR: bool>(
+        &self,
+        idx: usize,
+        kin: &ContactKinematics,
+        hist: &mut ContactHistory,
+    ) -> ContactForce {
+        if ALL_LINEAR {
+            ballast_contact::ContactLaw::force(&LinearLaw, &self.params[idx], kin, hist)
+        } else {
+            self.force(idx, kin, hist)
+        }
+    }
+
+    /// Whether every material pair uses the linear law.
+    fn all_linear(&self) -> bool {
+        self.laws.iter().all(|l| *l == Law::Linear)
+    }
 }
 
 impl ChunkStats {
@@ -230,114 +252,150 @@ fn sphere_pairs(
     span: Span,
     stats: &mut Vec<ChunkStats>,
 ) -> (f64, u32, bool) {
+    if w.all_linear() {
+        sphere_pairs_of::<true>(w, c, span, stats)
+    } else {
+        sphere_pairs_of::<false>(w, c, span, stats)
+    }
+}
+
+/// [`sphere_pairs`], for worlds of the linear law alone or not.
+fn sphere_pairs_of<const ALL_LINEAR: bool>(
+    w: &PairInputs,
+    c: &mut ContactSet,
+    span: Span,
+    stats: &mut Vec<ChunkStats>,
+) -> (f64, u32, bool) {
     let (b, s, nm) = (w.bodies, w.spheres, w.n_materials);
     let (ns, nb) = (sphere_arrays(s), body_arrays(b));
     assert!(
         c.pairs_within(ns),
         "candidate pairs not checked against the spheres"
     );
+    assert!(
+        c.shear_n.len() == c.pairs.len() && c.rolling_n_m.len() == c.pairs.len(),
+        "contact histories out of step with the pair list"
+    );
     span.reset_stats(stats, CHUNK);
     let Span { range, dt } = span;
     let lo = range.start;
     let pairs = &c.pairs;
+    let histories = c.shear_n[range.clone()]
+        .par_chunks_mut(CHUNK)
+        .zip(c.rolling_n_m[range.clone()].par_chunks_mut(CHUNK));
     c.out[range.clone()]
         .par_chunks_mut(CHUNK)
         .zip(c.extra[range.clone()].par_chunks_mut(CHUNK))
-        .zip(c.hist[range.clone()].par_chunks_mut(CHUNK))
+        .zip(histories)
         .zip(c.flags[range].par_chunks_mut(CHUNK))
         .zip(stats.par_iter_mut())
         .enumerate()
-        .for_each(|(chunk, ((((out, extra), hist), flags), stats_out))| {
-            let base = lo + chunk * CHUNK;
-            // Kept local and stored once: neighbouring chunks' stats share cache lines.
-            let mut st = ChunkStats::default();
-            let pairs = &pairs[base..base + out.len()];
-            for (k, ((((&(i, j), out), extra), hist), flags)) in pairs
-                .iter()
-                .zip(out.iter_mut())
-                .zip(extra.iter_mut())
-                .zip(hist.iter_mut())
-                .zip(flags.iter_mut())
-                .enumerate()
-            {
-                let (i, j) = (i as usize, j as usize);
-                // SAFETY: i, j < ns, the length of every sphere array: the pair list was
-                // checked against it when adopted (asserted before the loop). A check per
-                // read was a tenth of the instructions of a step.
-                let (ri, rj, xi, xj) = unsafe {
-                    (
-                        *s.radius.get_unchecked(i),
-                        *s.radius.get_unchecked(j),
-                        *s.pos.get_unchecked(i),
-                        *s.pos.get_unchecked(j),
-                    )
-                };
-                let Some(ov) = sphere_sphere(Vec3::from(xi), ri, Vec3::from(xj), rj) else {
-                    // Not touching: no result (its slots are not read without a flag), and
-                    // the next touch starts from rest.
-                    if *flags != 0 {
-                        *hist = ContactHistory::default();
-                        *flags = 0;
-                    }
-                    continue;
-                };
-                // SAFETY: as above.
-                let (bi, bj, mat_i, mat_j) = unsafe {
-                    (
-                        *s.body.get_unchecked(i) as usize,
-                        *s.body.get_unchecked(j) as usize,
-                        *s.material.get_unchecked(i) as usize,
-                        *s.material.get_unchecked(j) as usize,
-                    )
-                };
-                assert!(
-                    bi < nb && bj < nb,
-                    "sphere of a body beyond the {nb} bodies"
-                );
-                // SAFETY: bi, bj < nb, the length of every body array (`body_arrays`).
-                let (vel_i, vel_j, omega_i, omega_j, pos_i, pos_j, mi, mj) = unsafe {
-                    (
-                        *b.vel.get_unchecked(bi),
-                        *b.vel.get_unchecked(bj),
-                        *b.omega.get_unchecked(bi),
-                        *b.omega.get_unchecked(bj),
-                        *b.pos.get_unchecked(bi),
-                        *b.pos.get_unchecked(bj),
-                        *b.mass.get_unchecked(bi),
-                        *b.mass.get_unchecked(bj),
-                    )
-                };
-                let vi = vel_i + omega_i.cross(&(ov.point_m - pos_i));
-                let vj = vel_j + omega_j.cross(&(ov.point_m - pos_j));
-                let kin = ContactKinematics {
-                    normal: ov.normal,
-                    depth_m: ov.depth_m,
-                    relative_velocity_m_s: vj - vi,
-                    relative_angular_velocity_rad_s: omega_j - omega_i,
-                    effective_mass_kg: mi * mj / (mi + mj),
-                    dt_s: dt,
-                };
-                let f = w.force(mat_i * nm + mat_j, &kin, hist);
-                let with_extra = has_extra(&f);
-                st.note(with_extra, ov.depth_m / ri.min(rj), base + k);
-                *out = PairForce {
-                    force: f.force_on_j_n,
-                    point: ov.point_m,
-                    friction: f.friction_dissipated_j,
-                    depth: ov.depth_m,
-                };
-                *flags = if with_extra {
-                    *extra = PairExtra {
-                        moment: f.moment_on_j_n_m,
-                        damp_force: f.damping_force_on_j_n,
+        .for_each(
+            |(chunk, ((((out, extra), (shear, rolling)), flags), stats_out))| {
+                let base = lo + chunk * CHUNK;
+                // Kept local and stored once: neighbouring chunks' stats share cache lines.
+                let mut st = ChunkStats::default();
+                let pairs = &pairs[base..base + out.len()];
+                for (k, ((((&(i, j), out), extra), (shear, rolling)), flags)) in pairs
+                    .iter()
+                    .zip(out.iter_mut())
+                    .zip(extra.iter_mut())
+                    .zip(shear.iter_mut().zip(rolling.iter_mut()))
+                    .zip(flags.iter_mut())
+                    .enumerate()
+                {
+                    let (i, j) = (i as usize, j as usize);
+                    // SAFETY: i, j < ns, the length of every sphere array: the pair list was
+                    // checked against it when adopted (asserted before the loop). A check per
+                    // read was a tenth of the instructions of a step.
+                    let (ri, rj, xi, xj) = unsafe {
+                        (
+                            *s.radius.get_unchecked(i),
+                            *s.radius.get_unchecked(j),
+                            *s.pos.get_unchecked(i),
+                            *s.pos.get_unchecked(j),
+                        )
                     };
-                    LIVE | TOUCHING | EXTRA
-                } else {
-                    LIVE | TOUCHING
-                };
-            }
-            *stats_out = st;
-        });
+                    let Some(ov) = sphere_sphere(Vec3::from(xi), ri, Vec3::from(xj), rj) else {
+                        // Not touching: no result (its slots are not read without a flag), and
+                        // the next touch starts from rest.
+                        if *flags != 0 {
+                            *shear = Vec3::zeros();
+                            if !ALL_LINEAR {
+                                *rolling = Vec3::zeros();
+                            }
+                            *flags = 0;
+                        }
+                        continue;
+                    };
+                    // SAFETY: as above.
+                    let (bi, bj, mat_i, mat_j) = unsafe {
+                        (
+                            *s.body.get_unchecked(i) as usize,
+                            *s.body.get_unchecked(j) as usize,
+                            *s.material.get_unchecked(i) as usize,
+                            *s.material.get_unchecked(j) as usize,
+                        )
+                    };
+                    assert!(
+                        bi < nb && bj < nb,
+                        "sphere of a body beyond the {nb} bodies"
+                    );
+                    // SAFETY: bi, bj < nb, the length of every body array (`body_arrays`).
+                    let (vel_i, vel_j, omega_i, omega_j, pos_i, pos_j, mi, mj) = unsafe {
+                        (
+                            *b.vel.get_unchecked(bi),
+                            *b.vel.get_unchecked(bj),
+                            *b.omega.get_unchecked(bi),
+                            *b.omega.get_unchecked(bj),
+                            *b.pos.get_unchecked(bi),
+                            *b.pos.get_unchecked(bj),
+                            *b.mass.get_unchecked(bi),
+                            *b.mass.get_unchecked(bj),
+                        )
+                    };
+                    let vi = vel_i + omega_i.cross(&(ov.point_m - pos_i));
+                    let vj = vel_j + omega_j.cross(&(ov.point_m - pos_j));
+                    let kin = ContactKinematics {
+                        normal: ov.normal,
+                        depth_m: ov.depth_m,
+                        relative_velocity_m_s: vj - vi,
+                        relative_angular_velocity_rad_s: omega_j - omega_i,
+                        effective_mass_kg: mi * mj / (mi + mj),
+                        rolling_radius_m: ri * rj / (ri + rj),
+                        dt_s: dt,
+                    };
+                    // The linear law has no rolling moment: its loop neither reads nor writes one.
+                    let mut hist = ContactHistory {
+                        shear_force_n: *shear,
+                        rolling_moment_n_m: if ALL_LINEAR { Vec3::zeros() } else { *rolling },
+                    };
+                    let f = w.force_of::<ALL_LINEAR>(mat_i * nm + mat_j, &kin, &mut hist);
+                    *shear = hist.shear_force_n;
+                    if !ALL_LINEAR {
+                        *rolling = hist.rolling_moment_n_m;
+                    }
+                    let with_extra = has_extra(&f);
+                    st.note(with_extra, ov.depth_m / ri.min(rj), base + k);
+                    *out = PairForce {
+                        force: f.force_on_j_n,
+                        point: ov.point_m,
+                        friction: f.friction_dissipated_j,
+                        depth: ov.depth_m,
+                    };
+                    *flags = if with_extra {
+                        *extra = PairExtra {
+                            moment: f.moment_on_j_n_m,
+                            damp_force: f.damping_force_on_j_n,
+                        };
+                        LIVE | TOUCHING | EXTRA
+                    } else {
+                        LIVE | TOUCHING
+                    };
+                }
+                *stats_out = st;
+            },
+        );
     fold_stats(stats)
 }
 
@@ -380,6 +438,7 @@ fn wall_pairs(
                     relative_velocity_m_s: wall.velocity_m_s - vi,
                     relative_angular_velocity_rad_s: -b.omega[bi],
                     effective_mass_kg: b.mass[bi],
+                    rolling_radius_m: r,
                     dt_s: dt,
                 };
                 let idx = s.material[si] as usize * nm + wall.material as usize;

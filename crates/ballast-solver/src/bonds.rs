@@ -13,7 +13,7 @@ use ballast_core::Vec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::timestep::body_critical_time_step;
+use crate::timestep::contact_critical_time_step;
 use crate::{SolverError, World};
 
 /// Bonds per parallel work item.
@@ -213,7 +213,7 @@ impl World {
     }
 
     /// Lower `critical_dt_s` by the stiffness of the intact bonds on each body
-    /// ([`crate::timestep::body_critical_time_step`]): the body's largest contact pair
+    /// ([`crate::timestep::contact_critical_time_step`]): the body's largest contact pair
     /// stiffness plus Σ max(k̄n, k̄s)·A, and Σ max(k̄n·I, k̄s·J) in rotation.
     fn lower_critical_time_step_for_bonds(&mut self) {
         let nb = self.bodies.len();
@@ -233,14 +233,14 @@ impl World {
         let kmax = self.largest_pair_stiffnesses();
         for b in 0..nb {
             if k_t[b] > 0.0 {
-                let (k, zeta) = kmax[self.bodies.material[b] as usize];
-                let dt = body_critical_time_step(
+                let bound = &kmax[self.bodies.material[b] as usize];
+                let dt = contact_critical_time_step(
                     &self.bodies,
                     &self.spheres,
                     b,
-                    k + k_t[b],
+                    bound,
+                    k_t[b],
                     k_r[b],
-                    zeta,
                 );
                 self.critical_dt_s = self.critical_dt_s.min(dt);
             }

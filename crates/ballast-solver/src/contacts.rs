@@ -111,7 +111,14 @@ impl PairOut {
 pub(crate) struct ContactSet {
     /// Sphere pairs (i < j), sorted.
     pub pairs: Vec<(u32, u32)>,
-    pub hist: Vec<ContactHistory>,
+    /// Per sphere pair: the shear spring force of its history
+    /// ([`ContactHistory::shear_force_n`]), N.
+    pub shear_n: Vec<Vec3>,
+    /// Per sphere pair: the rolling moment of its history
+    /// ([`ContactHistory::rolling_moment_n_m`]), N·m. Apart from the shear force so that the
+    /// linear law's pair loop reads and writes 24 bytes of history, not 48; it stays zero
+    /// (and unread) under that law.
+    pub rolling_n_m: Vec<Vec3>,
     /// Per sphere pair: the result of its last evaluation (valid with flag `TOUCHING`).
     #[serde(skip)]
     pub out: Vec<PairForce>,
@@ -152,6 +159,8 @@ pub(crate) struct ContactSet {
     #[serde(skip)]
     scratch_hist: Vec<ContactHistory>,
     #[serde(skip)]
+    scratch_vec: Vec<Vec3>,
+    #[serde(skip)]
     scratch_pairs: Vec<(u32, u32)>,
     #[serde(skip)]
     scratch_out: Vec<PairOut>,
@@ -165,7 +174,8 @@ impl Default for ContactSet {
     fn default() -> Self {
         Self {
             pairs: Vec::new(),
-            hist: Vec::new(),
+            shear_n: Vec::new(),
+            rolling_n_m: Vec::new(),
             out: Vec::new(),
             extra: Vec::new(),
             flags: Vec::new(),
@@ -182,6 +192,7 @@ impl Default for ContactSet {
             pair_spheres: usize::MAX,
             incidence_pairs: 0,
             scratch_hist: Vec::new(),
+            scratch_vec: Vec::new(),
             scratch_pairs: Vec::new(),
             scratch_out: Vec::new(),
             scratch_slots: Vec::new(),
@@ -211,15 +222,17 @@ impl ContactSet {
         let n_fast = split.len();
         split.extend(new_pairs.iter().filter(|p| p.1 >= slow));
         let split = &self.scratch_pairs;
-        merge_by_key(
-            &self.pairs,
-            &self.hist,
-            split,
-            key,
-            ContactHistory::default(),
-            &mut self.scratch_hist,
-        );
-        std::mem::swap(&mut self.hist, &mut self.scratch_hist);
+        for part in [&mut self.shear_n, &mut self.rolling_n_m] {
+            merge_by_key(
+                &self.pairs,
+                part,
+                split,
+                key,
+                Vec3::zeros(),
+                &mut self.scratch_vec,
+            );
+            std::mem::swap(part, &mut self.scratch_vec);
+        }
         // The slow pairs' results, extra parts and flags follow their pairs; the fast pairs
         // start the step with no result, flagged live when they carry a history.
         let old_fast = self.n_fast.min(self.pairs.len());
@@ -247,13 +260,8 @@ impl ContactSet {
         self.extra.resize(n_fast, PairExtra::default());
         self.extra.extend(carry.iter().map(|c| c.1));
         self.flags.clear();
-        self.flags.extend(self.hist[..n_fast].iter().map(|h| {
-            if *h != ContactHistory::default() {
-                LIVE
-            } else {
-                0
-            }
-        }));
+        self.flags
+            .extend((0..n_fast).map(|k| live_flag(self.shear_n[k], self.rolling_n_m[k])));
         self.flags.extend(carry.iter().map(|c| c.2));
         std::mem::swap(&mut self.pairs, &mut self.scratch_pairs);
         self.n_fast = n_fast;
@@ -276,7 +284,8 @@ impl ContactSet {
         self.slow_sphere = slow_sphere;
         self.n_fast = e.partition_point(|x| x.1 .1 < slow_sphere);
         self.pairs = e.iter().map(|x| x.1).collect();
-        self.hist = e.iter().map(|x| self.hist[x.0]).collect();
+        self.shear_n = e.iter().map(|x| self.shear_n[x.0]).collect();
+        self.rolling_n_m = e.iter().map(|x| self.rolling_n_m[x.0]).collect();
         self.out = e.iter().map(|x| self.out[x.0]).collect();
         self.extra = e.iter().map(|x| self.extra[x.0]).collect();
         self.flags = e.iter().map(|x| self.flags[x.0]).collect();
@@ -304,13 +313,12 @@ impl ContactSet {
             self.extra.clear();
             self.extra.resize(n, PairExtra::default());
             self.flags.clear();
-            self.flags.extend(self.hist.iter().map(|h| {
-                if *h != ContactHistory::default() {
-                    LIVE
-                } else {
-                    0
-                }
-            }));
+            self.flags.extend(
+                self.shear_n
+                    .iter()
+                    .zip(&self.rolling_n_m)
+                    .map(|(&f, &m)| live_flag(f, m)),
+            );
         }
     }
 
@@ -353,6 +361,14 @@ impl ContactSet {
         self.wall_out.extend_from_slice(&self.scratch_out);
         self.wall_pairs = new_pairs;
         self.n_fast_wall = n_fast;
+    }
+
+    /// The history of sphere pair `k`, whole.
+    pub fn history(&self, k: usize) -> ContactHistory {
+        ContactHistory {
+            shear_force_n: self.shear_n[k],
+            rolling_moment_n_m: self.rolling_n_m[k],
+        }
     }
 
     /// Whether every pair's spheres index arrays of `n_spheres` spheres.
@@ -399,6 +415,15 @@ impl ContactSet {
 
 fn unchecked_pairs() -> usize {
     usize::MAX
+}
+
+/// `LIVE` for a pair that carries a history.
+fn live_flag(shear_n: Vec3, rolling_n_m: Vec3) -> u8 {
+    if shear_n != Vec3::zeros() || rolling_n_m != Vec3::zeros() {
+        LIVE
+    } else {
+        0
+    }
 }
 
 /// Counting sort of (body, entry) by body, keeping entry order within a body.
@@ -489,12 +514,13 @@ mod tests {
     fn history_follows_its_pair() {
         let mut c = ContactSet::default();
         c.adopt_pairs(&[(0, 1), (0, 2), (1, 2)], 3);
-        c.hist[1].shear_force_n = Vec3::x();
-        c.hist[2].shear_force_n = Vec3::y();
+        c.shear_n[1] = Vec3::x();
+        c.shear_n[2] = Vec3::y();
+        c.rolling_n_m[2] = Vec3::z();
         c.adopt_pairs(&[(0, 2), (0, 3), (1, 2)], 4);
-        assert_eq!(c.hist[0].shear_force_n, Vec3::x());
-        assert_eq!(c.hist[1].shear_force_n, Vec3::zeros());
-        assert_eq!(c.hist[2].shear_force_n, Vec3::y());
+        assert_eq!(c.shear_n, vec![Vec3::x(), Vec3::zeros(), Vec3::y()]);
+        assert_eq!(c.rolling_n_m, vec![Vec3::zeros(), Vec3::zeros(), Vec3::z()]);
+        assert_eq!(c.flags, vec![LIVE, 0, LIVE]);
     }
 
     #[test]

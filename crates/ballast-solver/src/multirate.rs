@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::timestep::{body_critical_time_step, largest_pair_stiffness};
+use crate::timestep::{contact_critical_time_step, largest_pair_stiffness, ContactStiffnessBound};
 use crate::{SolverError, World};
 
 /// The split of a multi-rate world.
@@ -70,15 +70,15 @@ impl World {
         (first_body..self.bodies.len())
             .filter(|&b| !self.bodies.fixed[b])
             .map(|b| {
-                let (k, zeta) = kmax[self.bodies.material[b] as usize];
-                body_critical_time_step(&self.bodies, &self.spheres, b, k, 0.0, zeta)
+                let bound = &kmax[self.bodies.material[b] as usize];
+                contact_critical_time_step(&self.bodies, &self.spheres, b, bound, 0.0, 0.0)
             })
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Per material: the largest pair stiffness (normal or shear, N/m) and damping ratio it
-    /// can meet among the materials of the bodies and walls in the world.
-    pub fn largest_pair_stiffnesses(&self) -> Vec<(f64, f64)> {
+    /// Per material: the stiffest contact it can meet among the materials of the bodies and
+    /// walls in the world.
+    pub fn largest_pair_stiffnesses(&self) -> Vec<ContactStiffnessBound> {
         let mut used = vec![false; self.materials.len()];
         for &m in self
             .bodies

@@ -26,7 +26,8 @@
 //! position_m = [0.1, 0.0, 0.05] # centre of mass
 //! orientation = [1.0, 0.0, 0.0, 0.0]
 //! [[wall]]
-//! kind = "plane"                # or "rectangle" (then centre_m, half_extents_m, u_axis)
+//! kind = "plane"                # or "rectangle" (then centre_m, half_extents_m, u_axis,
+//!                               # optional one_sided)
 //! point_m = [0.0, 0.0, 0.0]
 //! normal = [0.0, 0.0, 1.0]      # the side the bodies are on
 //! material = "glass"
@@ -142,6 +143,10 @@ pub struct WallEntry {
     pub half_extents_m: Option<[f64; 2]>,
     /// In-plane axis (rectangles).
     pub u_axis: Option<[f64; 3]>,
+    /// Rectangles: the face of a solid, pushing a sphere pressed past it back to the front
+    /// (default false: a thin two-sided plate).
+    #[serde(default)]
+    pub one_sided: bool,
     /// Unit normal toward the bodies.
     pub normal: [f64; 3],
     /// Material name.
@@ -357,6 +362,7 @@ impl Scene {
                         normal: n,
                         u: u.normalize(),
                         half_extents: h,
+                        one_sided: w.one_sided,
                     }
                 }
                 other => {

@@ -11,6 +11,11 @@
 //! runs use a fraction of it (`safety_factor`, 0.2 is the usual choice); a step of one fifth
 //! of 2·√(m/k) for the lightest body is always accepted.
 //!
+//! The rolling-resistance law adds a rotational stiffness k_s·R̄² per contact; R̄ is at most
+//! the sphere's radius (against a wall), so a body that can meet such a contact counts
+//! k_θ = k_s·r_max² ([`contact_critical_time_step`]). For a sphere on a wall this lowers the
+//! estimate by √(6/3.5) ≈ 1.31.
+//!
 //! Parallel bonds add stiffness that is always there: a body's bonds add Σ max(k̄n, k̄s)·A to
 //! its translational stiffness k (they act at the bond centre, off the centre of mass, so
 //! through the same m_eff) and Σ max(k̄n·I, k̄s·J) as a rotational stiffness k_θ, giving
@@ -32,17 +37,70 @@ pub enum TimeStep {
     SafetyFactor(f64),
 }
 
-/// Largest normal or shear pair stiffness, and largest damping ratio, material `m` can meet
-/// among `used` materials.
-pub fn largest_pair_stiffness(materials: &[Material], used: &[bool], m: usize) -> (f64, f64) {
-    materials
-        .iter()
-        .zip(used)
-        .filter(|(_, &u)| u)
-        .fold((0.0, 0.0), |(k, z), (other, _)| {
+/// The stiffest contact a material can meet among the materials in use.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactStiffnessBound {
+    /// Largest normal or shear pair stiffness, N/m.
+    pub k_n_m: f64,
+    /// Largest shear pair stiffness among pairs that resist rolling (μ_r > 0), N/m; 0 when
+    /// none does.
+    pub rolling_ks_n_m: f64,
+    /// Largest damping ratio.
+    pub zeta: f64,
+}
+
+/// [`ContactStiffnessBound`] of material `m` among `used` materials.
+pub fn largest_pair_stiffness(
+    materials: &[Material],
+    used: &[bool],
+    m: usize,
+) -> ContactStiffnessBound {
+    materials.iter().zip(used).filter(|(_, &u)| u).fold(
+        ContactStiffnessBound::default(),
+        |b, (other, _)| {
             let p = PairParameters::combine(&materials[m], other);
-            (k.max(p.kn_n_m.max(p.ks_n_m)), z.max(p.damping_ratio))
-        })
+            ContactStiffnessBound {
+                k_n_m: b.k_n_m.max(p.kn_n_m.max(p.ks_n_m)),
+                rolling_ks_n_m: if p.rolling_friction > 0.0 {
+                    b.rolling_ks_n_m.max(p.ks_n_m)
+                } else {
+                    b.rolling_ks_n_m
+                },
+                zeta: b.zeta.max(p.damping_ratio),
+            }
+        },
+    )
+}
+
+/// Critical step of body `b` on its stiffest contact ([`body_critical_time_step`]), with the
+/// rolling stiffness k_s·R̄² of the rolling-resistance law (`ballast_contact::laws::rrlinear`)
+/// as a rotational stiffness; R̄ is at most the body's largest sphere radius (against a wall).
+/// `extra_k_n_m` and `extra_k_rot_n_m_rad` add what bonds hold.
+pub fn contact_critical_time_step(
+    bodies: &Bodies,
+    spheres: &Spheres,
+    b: usize,
+    bound: &ContactStiffnessBound,
+    extra_k_n_m: f64,
+    extra_k_rot_n_m_rad: f64,
+) -> f64 {
+    let rolling = if bound.rolling_ks_n_m > 0.0 {
+        let (first, count) = bodies.spheres[b];
+        let r = (first..first + count)
+            .map(|s| spheres.radius[s as usize])
+            .fold(0.0, f64::max);
+        bound.rolling_ks_n_m * r * r
+    } else {
+        0.0
+    };
+    body_critical_time_step(
+        bodies,
+        spheres,
+        b,
+        bound.k_n_m + extra_k_n_m,
+        rolling + extra_k_rot_n_m_rad,
+        bound.zeta,
+    )
 }
 
 /// Critical time step estimate, s (infinite when nothing can touch).
@@ -52,13 +110,15 @@ pub fn critical_time_step(
     materials: &[Material],
     used: &[bool],
 ) -> f64 {
-    let kmax: Vec<(f64, f64)> = (0..materials.len())
+    let kmax: Vec<ContactStiffnessBound> = (0..materials.len())
         .map(|m| largest_pair_stiffness(materials, used, m))
         .collect();
     let mut dt = f64::INFINITY;
     for b in 0..bodies.len() {
-        let (k, zeta) = kmax[bodies.material[b] as usize];
-        dt = dt.min(body_critical_time_step(bodies, spheres, b, k, 0.0, zeta));
+        let bound = &kmax[bodies.material[b] as usize];
+        dt = dt.min(contact_critical_time_step(
+            bodies, spheres, b, bound, 0.0, 0.0,
+        ));
     }
     dt
 }

@@ -106,7 +106,7 @@ impl WorldBuilder {
                 pair_params.push(PairParameters::combine(a, b));
             }
         }
-        let mut laws = vec![Law::Linear; nm * nm];
+        let mut laws: Vec<Law> = pair_params.iter().map(Law::default_for).collect();
         for &((a, b), law) in &self.laws {
             if a >= nm || b >= nm {
                 return Err(SolverError::Setup(format!(
@@ -294,6 +294,11 @@ impl World {
     /// Pair constants of materials `a` and `b`.
     pub fn pair_parameters(&self, a: usize, b: usize) -> PairParameters {
         self.pair_params[a * self.materials.len() + b]
+    }
+
+    /// The contact law of materials `a` and `b`.
+    pub fn pair_law(&self, a: usize, b: usize) -> Law {
+        self.laws[a * self.materials.len() + b]
     }
 
     /// Change the time step (e.g. after density scaling); checked against the critical step.
@@ -485,10 +490,15 @@ impl World {
                 let (a, c) = self.contacts.pairs[k];
                 let idx = self.spheres.material[a as usize] as usize * nm
                     + self.spheres.material[c as usize] as usize;
+                let (ra, rc) = (
+                    self.spheres.radius[a as usize],
+                    self.spheres.radius[c as usize],
+                );
                 strain += self.laws[idx].strain_energy_j(
                     &self.pair_params[idx],
                     out.depth,
-                    &self.contacts.hist[k],
+                    ra * rc / (ra + rc),
+                    &self.contacts.history(k),
                 );
             }
         }
@@ -500,6 +510,7 @@ impl World {
                 strain += self.laws[idx].strain_energy_j(
                     &self.pair_params[idx],
                     out.depth,
+                    self.spheres.radius[s as usize],
                     &self.contacts.wall_hist[k],
                 );
             }

@@ -50,23 +50,6 @@ pub fn cloud(n: usize, seed: u64, zeta: f64) -> WorldBuilder {
     b
 }
 
-fn momenta(w: &World) -> (Vec3, Vec3, f64) {
-    let b = &w.bodies;
-    let (mut p, mut l, mut scale) = (Vec3::zeros(), Vec3::zeros(), 0.0);
-    for k in 0..b.len() {
-        let mv = b.vel[k] * b.mass[k];
-        p += mv;
-        scale += mv.norm();
-        let q = b.q_wp[k];
-        let spin = q.transform_vector(
-            &q.inverse_transform_vector(&b.omega[k])
-                .component_mul(&b.inertia[k]),
-        );
-        l += b.pos[k].cross(&mv) + spin;
-    }
-    (p, l, scale)
-}
-
 #[test]
 fn cloud_conserves_linear_and_angular_momentum() {
     let mut w = cloud(60, 3, 0.2).build().unwrap();
@@ -111,40 +94,10 @@ fn box_drop_sized(
     step: TimeStep,
     n: [usize; 3],
 ) -> World {
-    let mut rng = Rng::new(11);
     let rock = material("rock", 1e6, 1e6, mu, zeta);
     let wall = material("wall", 1e7, 1e7, wall_friction, zeta);
-    let mut b = builder(vec![rock, wall], 1.0);
-    b.time_step = step;
-    b.gravity_m_s2 = Vec3::new(0.0, 0.0, -9.81);
+    let mut b = sphere_drop(vec![rock, wall], step, n, 0.0);
     b.local_damping = alpha;
-    let l = 0.012 * n[0] as f64;
-    for i in 0..n[0] {
-        for j in 0..n[1] {
-            for k in 0..n[2] {
-                let x = Vec3::new(
-                    0.012 * (i as f64 + 0.5) - l / 2.0,
-                    0.012 * (j as f64 + 0.5) - l / 2.0,
-                    0.01 + 0.012 * k as f64,
-                );
-                b.bodies.push(sphere_at(
-                    rng.range(0.004, 0.0055),
-                    0,
-                    x,
-                    Vec3::new(rng.range(-0.1, 0.1), rng.range(-0.1, 0.1), 0.0),
-                ));
-            }
-        }
-    }
-    b.walls.push(plane(Vec3::zeros(), Vec3::z(), 1));
-    for (p, n) in [
-        (Vec3::new(-l / 2.0, 0.0, 0.0), Vec3::x()),
-        (Vec3::new(l / 2.0, 0.0, 0.0), -Vec3::x()),
-        (Vec3::new(0.0, -l / 2.0, 0.0), Vec3::y()),
-        (Vec3::new(0.0, l / 2.0, 0.0), -Vec3::y()),
-    ] {
-        b.walls.push(plane(p, n, 1));
-    }
     b.build().unwrap()
 }
 

@@ -15,12 +15,6 @@ use nalgebra::Unit;
 
 const G: f64 = 9.81;
 
-fn slope(theta: f64) -> (Vec3, Vec3) {
-    let n = Vec3::new(theta.sin(), 0.0, theta.cos());
-    let down = Vec3::new(theta.cos(), 0.0, -theta.sin());
-    (n, down)
-}
-
 fn run_sphere(theta: f64, mu: f64) -> (f64, f64) {
     let r = 0.01;
     let mat = material("ball", 1e6, 1e6, mu, 0.3);

@@ -23,6 +23,7 @@ fn materials(fine_zeta: f64, fine_friction: f64) -> Vec<Material> {
             ks_n_m: 1e6,
             friction: 0.5,
             damping_ratio: 0.0,
+            rolling_friction: 0.0,
         },
         // About as soft against the rock as coal fines against ballast (1e4 times softer).
         Material {
@@ -32,6 +33,7 @@ fn materials(fine_zeta: f64, fine_friction: f64) -> Vec<Material> {
             ks_n_m: 100.0,
             friction: fine_friction,
             damping_ratio: fine_zeta,
+            rolling_friction: 0.0,
         },
     ]
 }
@@ -488,4 +490,38 @@ fn the_energy_ledger_closes_with_bonds_in_a_split_world() {
     // As for the unbonded split world (see the test above): booking the slip at every step
     // would add far more than 2 %.
     assert!(drift.abs() < 0.02, "ledger drift {drift:e}");
+}
+
+/// Fines that resist rolling (`rrlinear`, their moments held between outer steps like their
+/// forces): the ledger closes as on one step, and the split spins them no faster.
+#[test]
+fn rolling_fines_keep_the_ledger_in_a_split_world() {
+    let run = |split: bool| {
+        let mut b = cloud(40, 600, 0.049, 8);
+        b.materials = materials(0.0, 0.3);
+        b.materials[1].rolling_friction = 0.3;
+        let mut w = b.build().unwrap();
+        let r = if split {
+            w.largest_multirate_ratio(40, 0.2)
+        } else {
+            1
+        };
+        w.set_multirate(40, r).unwrap();
+        let e0 = w.energy().balance_j();
+        let mut spin: f64 = 0.0;
+        for _ in 0..20000 {
+            w.step().unwrap();
+            spin = w.bodies.omega.iter().map(|o| o.norm()).fold(spin, f64::max);
+        }
+        ((w.energy().balance_j() - e0) / e0, spin, r)
+    };
+    let (drift, spin, ratio) = run(true);
+    let (plain_drift, plain_spin, _) = run(false);
+    eprintln!("ratio {ratio}: drift {drift:.2e} (one step {plain_drift:.2e}), largest spin {spin:.0} rad/s ({plain_spin:.0})");
+    assert!(ratio > 1, "the fines must be split off");
+    assert!(drift.abs() < 0.02, "ledger drift {drift:e}");
+    assert!(
+        spin < 1.5 * plain_spin,
+        "split spins {spin} against {plain_spin} rad/s"
+    );
 }

@@ -48,6 +48,7 @@ fn scene() -> WorldBuilder {
         ks_n_m: 1e6,
         friction: 0.5,
         damping_ratio: 0.2,
+        rolling_friction: 0.0,
     });
     let steel = b.material(Material {
         name: "steel".into(),
@@ -56,6 +57,7 @@ fn scene() -> WorldBuilder {
         ks_n_m: 2e6,
         friction: 0.3,
         damping_ratio: 0.0,
+        rolling_friction: 0.0,
     });
     let t = template();
     let pitch = 9.5e-3;
@@ -108,6 +110,7 @@ fn scene() -> WorldBuilder {
                 normal: -Vec3::z(),
                 u: Vec3::x(),
                 half_extents: [0.5 * lx, 0.5 * ly],
+                one_sided: false,
             },
             material: steel,
             velocity_m_s: Vec3::new(0.0, 0.0, -0.5),

@@ -10,6 +10,7 @@
 //!   never exceeds μ·F_n.
 
 use super::{ContactForce, ContactHistory, ContactKinematics, ContactLaw, PairParameters};
+use ballast_core::Vec3;
 
 /// PFC3D linear law (stateless; the shear force lives in [`ContactHistory`]).
 #[derive(Debug, Clone, Copy, Default)]
@@ -29,16 +30,7 @@ impl ContactLaw for LinearLaw {
         let fn_spring = p.kn_n_m * k.depth_m;
         let limit = p.friction * fn_spring;
 
-        // Rotate the stored shear force into the current tangent plane, keeping its magnitude.
-        let old = h.shear_force_n;
-        let old_mag2 = old.norm_squared();
-        let mut fs = old - n * old.dot(&n);
-        if old_mag2 > 0.0 {
-            let m2 = fs.norm_squared();
-            if m2 > 0.0 {
-                fs *= (old_mag2 / m2).sqrt();
-            }
-        }
+        let mut fs = turn_into_plane(h.shear_force_n, n);
         let vn = k.relative_velocity_m_s.dot(&n);
         let vt = k.relative_velocity_m_s - n * vn;
         fs -= vt * (p.ks_n_m * k.dt_s);
@@ -60,7 +52,7 @@ impl ContactLaw for LinearLaw {
         }
         h.shear_force_n = fs;
 
-        let (mut fdn, mut fds) = (0.0, ballast_core::Vec3::zeros());
+        let (mut fdn, mut fds) = (0.0, Vec3::zeros());
         if p.damping_ratio > 0.0 {
             let two_zeta = 2.0 * p.damping_ratio;
             fdn = -two_zeta * (k.effective_mass_kg * p.kn_n_m).sqrt() * vn;
@@ -78,7 +70,13 @@ impl ContactLaw for LinearLaw {
         out
     }
 
-    fn strain_energy_j(&self, p: &PairParameters, depth_m: f64, h: &ContactHistory) -> f64 {
+    fn strain_energy_j(
+        &self,
+        p: &PairParameters,
+        depth_m: f64,
+        _rolling_radius_m: f64,
+        h: &ContactHistory,
+    ) -> f64 {
         let shear = if p.ks_n_m > 0.0 {
             0.5 * h.shear_force_n.norm_squared() / p.ks_n_m
         } else {
@@ -88,10 +86,24 @@ impl ContactLaw for LinearLaw {
     }
 }
 
+/// A vector of the last contact plane turned into the plane normal to `n`, its magnitude kept
+/// (PFC3D's update of the shear force and of the rolling moment).
+#[inline(always)]
+pub(crate) fn turn_into_plane(old: Vec3, n: Vec3) -> Vec3 {
+    let old_mag2 = old.norm_squared();
+    let mut v = old - n * old.dot(&n);
+    if old_mag2 > 0.0 {
+        let m2 = v.norm_squared();
+        if m2 > 0.0 {
+            v *= (old_mag2 / m2).sqrt();
+        }
+    }
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ballast_core::Vec3;
 
     fn pair(mu: f64, zeta: f64) -> PairParameters {
         PairParameters {
@@ -99,6 +111,7 @@ mod tests {
             ks_n_m: 5e5,
             friction: mu,
             damping_ratio: zeta,
+            rolling_friction: 0.0,
         }
     }
     fn kin(v: Vec3) -> ContactKinematics {
@@ -108,6 +121,7 @@ mod tests {
             relative_velocity_m_s: v,
             relative_angular_velocity_rad_s: Vec3::zeros(),
             effective_mass_kg: 0.01,
+            rolling_radius_m: 0.005,
             dt_s: 1e-5,
         }
     }

@@ -6,6 +6,7 @@ use ballast_core::{Material, Vec3};
 use serde::{Deserialize, Serialize};
 
 pub mod linear;
+pub mod rrlinear;
 
 /// What a law needs to know about one contact this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +22,9 @@ pub struct ContactKinematics {
     pub relative_angular_velocity_rad_s: Vec3,
     /// m_i·m_j/(m_i + m_j); a wall has infinite mass, so this is the body's mass, kg.
     pub effective_mass_kg: f64,
+    /// Effective radius R̄ = r_i·r_j/(r_i + r_j); against a wall the sphere's radius, m
+    /// (the lever of rolling resistance).
+    pub rolling_radius_m: f64,
     /// Time step, s.
     pub dt_s: f64,
 }
@@ -36,10 +40,14 @@ pub struct PairParameters {
     pub friction: f64,
     /// ζ = max(ζ1, ζ2): a dashpot on either side damps the contact.
     pub damping_ratio: f64,
+    /// Rolling friction μ_r = max(μ_r1, μ_r2): a grain that resists rolling does so on
+    /// whatever it rolls on (read by the `rrlinear` law only).
+    pub rolling_friction: f64,
 }
 
 impl PairParameters {
-    /// Combine two materials: stiffnesses in series, the smaller friction, the larger damping ratio.
+    /// Combine two materials: stiffnesses in series, the smaller friction, the larger damping
+    /// ratio and rolling friction.
     pub fn combine(a: &Material, b: &Material) -> Self {
         let series = |x: f64, y: f64| if x + y > 0.0 { x * y / (x + y) } else { 0.0 };
         Self {
@@ -47,6 +55,7 @@ impl PairParameters {
             ks_n_m: series(a.ks_n_m, b.ks_n_m),
             friction: a.friction.min(b.friction),
             damping_ratio: a.damping_ratio.max(b.damping_ratio),
+            rolling_friction: a.rolling_friction.max(b.rolling_friction),
         }
     }
 }
@@ -56,6 +65,9 @@ impl PairParameters {
 pub struct ContactHistory {
     /// Shear spring force on `j`, N (kept in the current contact plane).
     pub shear_force_n: Vec3,
+    /// Rolling-resistance moment on `j`, N·m (kept in the current contact plane; zero under
+    /// laws without one).
+    pub rolling_moment_n_m: Vec3,
 }
 
 /// What a law returns for one contact this step.
@@ -83,9 +95,15 @@ pub trait ContactLaw {
         kin: &ContactKinematics,
         history: &mut ContactHistory,
     ) -> ContactForce;
-    /// Elastic energy stored in the contact, J.
-    fn strain_energy_j(&self, pair: &PairParameters, depth_m: f64, history: &ContactHistory)
-        -> f64;
+    /// Elastic energy stored in the contact at overlap `depth_m` and effective radius
+    /// `rolling_radius_m` ([`ContactKinematics::rolling_radius_m`]), J.
+    fn strain_energy_j(
+        &self,
+        pair: &PairParameters,
+        depth_m: f64,
+        rolling_radius_m: f64,
+        history: &ContactHistory,
+    ) -> f64;
 }
 
 macro_rules! registry {
@@ -109,8 +127,8 @@ macro_rules! registry {
                 match self { $(Law::$variant => <$ty>::default().force(pair, kin, h)),* }
             }
             /// Stored elastic energy, J.
-            pub fn strain_energy_j(&self, pair: &PairParameters, depth_m: f64, h: &ContactHistory) -> f64 {
-                match self { $(Law::$variant => <$ty>::default().strain_energy_j(pair, depth_m, h)),* }
+            pub fn strain_energy_j(&self, pair: &PairParameters, depth_m: f64, rolling_radius_m: f64, h: &ContactHistory) -> f64 {
+                match self { $(Law::$variant => <$ty>::default().strain_energy_j(pair, depth_m, rolling_radius_m, h)),* }
             }
         }
     };
@@ -118,4 +136,17 @@ macro_rules! registry {
 
 registry! {
     Linear => linear::LinearLaw, "linear";
+    RollingLinear => rrlinear::RollingLinearLaw, "rrlinear";
+}
+
+impl Law {
+    /// The law a material pair gets when the scene names none: `rrlinear` where either
+    /// material resists rolling, else `linear`.
+    pub fn default_for(pair: &PairParameters) -> Self {
+        if pair.rolling_friction > 0.0 {
+            Law::RollingLinear
+        } else {
+            Law::Linear
+        }
+    }
 }

@@ -24,6 +24,9 @@ pub struct FinesMaterialSection {
     pub friction: Option<f64>,
     /// Critical damping ratio of the contact dashpots.
     pub damping_ratio: Option<f64>,
+    /// Rolling friction μ_r (PFC3D's rolling-resistance linear law on every contact of a
+    /// fine; none by default, as in the seeds).
+    pub rolling_friction: Option<f64>,
     /// Void ratio e_f of the fouling material in the VCI.
     pub void_ratio: Option<f64>,
 }
@@ -133,6 +136,16 @@ impl FoulingSection {
         }
     }
 
+    /// The `[fouling.<preset>]` table of the preset in use, made empty where the scene has
+    /// none; `None` for a preset that is not coal or clay.
+    pub fn overrides_mut(&mut self) -> Option<&mut FinesMaterialSection> {
+        match self.preset.as_str() {
+            "coal" => Some(self.coal.get_or_insert_with(Default::default)),
+            "clay" => Some(self.clay.get_or_insert_with(Default::default)),
+            _ => None,
+        }
+    }
+
     /// The preset named by `preset` with the values of its `[fouling.<preset>]` table.
     pub fn preset_with_overrides(&self) -> Result<FinesPreset, String> {
         let mut p = vci::preset(&self.preset).map_err(|_| {
@@ -203,6 +216,10 @@ impl FoulingSection {
             .overrides()
             .and_then(|o| o.damping_ratio)
             .unwrap_or(0.0);
+        let rolling = self
+            .overrides()
+            .and_then(|o| o.rolling_friction)
+            .unwrap_or(0.0);
         let material = Material {
             name: format!("fines-{name}"),
             density_kg_m3: preset.particle_density_kg_m3,
@@ -210,6 +227,7 @@ impl FoulingSection {
             ks_n_m: c.ks_n_m,
             friction: c.friction,
             damping_ratio: damping,
+            rolling_friction: rolling,
         };
         let f = self.placement_radius_factor;
         if !(f.is_finite() && f > 0.0 && f <= 1.0) {

@@ -4,9 +4,9 @@
 use std::sync::Arc;
 
 use ballast_contact::WallGeometry;
-use ballast_core::{ClumpTemplate, Material, Vec3};
+use ballast_core::{ClumpTemplate, Material, Rng, Vec3};
 use ballast_solver::timestep::TimeStep;
-use ballast_solver::{BodyDef, WallDef, WorldBuilder};
+use ballast_solver::{BodyDef, WallDef, World, WorldBuilder};
 
 pub fn material(name: &str, kn: f64, ks: f64, mu: f64, zeta: f64) -> Material {
     Material {
@@ -16,6 +16,7 @@ pub fn material(name: &str, kn: f64, ks: f64, mu: f64, zeta: f64) -> Material {
         ks_n_m: ks,
         friction: mu,
         damping_ratio: zeta,
+        rolling_friction: 0.0,
     }
 }
 
@@ -50,4 +51,81 @@ pub fn sphere_at(r: f64, mat: usize, x: Vec3, v: Vec3) -> BodyDef {
     let mut d = BodyDef::sphere(r, mat, x);
     d.velocity_m_s = v;
     d
+}
+
+/// A plane inclined at θ about y: its unit normal and the unit vector down the slope.
+pub fn slope(theta: f64) -> (Vec3, Vec3) {
+    let n = Vec3::new(theta.sin(), 0.0, theta.cos());
+    let down = Vec3::new(theta.cos(), 0.0, -theta.sin());
+    (n, down)
+}
+
+/// `n[0] × n[1] × n[2]` spheres (radius 4–5.5 mm, material 0) on a 12 mm lattice above a
+/// floor, in a square box of plane walls (material 1), under gravity; random horizontal
+/// velocities up to 0.1 m/s and, when `spin_rad_s` > 0, random spins up to it.
+pub fn sphere_drop(
+    materials: Vec<Material>,
+    step: TimeStep,
+    n: [usize; 3],
+    spin_rad_s: f64,
+) -> WorldBuilder {
+    let mut rng = Rng::new(11);
+    let mut b = builder(materials, 1.0);
+    b.time_step = step;
+    b.gravity_m_s2 = Vec3::new(0.0, 0.0, -9.81);
+    let l = 0.012 * n[0] as f64;
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                let x = Vec3::new(
+                    0.012 * (i as f64 + 0.5) - l / 2.0,
+                    0.012 * (j as f64 + 0.5) - l / 2.0,
+                    0.01 + 0.012 * k as f64,
+                );
+                let mut d = sphere_at(
+                    rng.range(0.004, 0.0055),
+                    0,
+                    x,
+                    Vec3::new(rng.range(-0.1, 0.1), rng.range(-0.1, 0.1), 0.0),
+                );
+                if spin_rad_s > 0.0 {
+                    d.angular_velocity_rad_s = Vec3::new(
+                        rng.range(-spin_rad_s, spin_rad_s),
+                        rng.range(-spin_rad_s, spin_rad_s),
+                        rng.range(-spin_rad_s, spin_rad_s),
+                    );
+                }
+                b.bodies.push(d);
+            }
+        }
+    }
+    b.walls.push(plane(Vec3::zeros(), Vec3::z(), 1));
+    for (p, n) in [
+        (Vec3::new(-l / 2.0, 0.0, 0.0), Vec3::x()),
+        (Vec3::new(l / 2.0, 0.0, 0.0), -Vec3::x()),
+        (Vec3::new(0.0, -l / 2.0, 0.0), Vec3::y()),
+        (Vec3::new(0.0, l / 2.0, 0.0), -Vec3::y()),
+    ] {
+        b.walls.push(plane(p, n, 1));
+    }
+    b
+}
+
+/// Linear momentum, angular momentum about the origin (Σ m·x × v + R·I·Rᵀ·ω) and Σ|m·v|, the
+/// scale a round-off test compares with.
+pub fn momenta(w: &World) -> (Vec3, Vec3, f64) {
+    let b = &w.bodies;
+    let (mut p, mut l, mut scale) = (Vec3::zeros(), Vec3::zeros(), 0.0);
+    for k in 0..b.len() {
+        let mv = b.vel[k] * b.mass[k];
+        p += mv;
+        scale += mv.norm();
+        let q = b.q_wp[k];
+        let spin = q.transform_vector(
+            &q.inverse_transform_vector(&b.omega[k])
+                .component_mul(&b.inertia[k]),
+        );
+        l += b.pos[k].cross(&mv) + spin;
+    }
+    (p, l, scale)
 }
