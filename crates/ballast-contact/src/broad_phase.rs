@@ -23,6 +23,70 @@ pub use levels::LevelInfo;
 /// Default ratio of the cell sizes of consecutive levels (see [`BroadPhase::with_level_ratio`]).
 pub const DEFAULT_LEVEL_RATIO: f64 = 2.0;
 
+/// What the list was built against: the centres, radii and groups of the last build, and half
+/// the skin. A caller that moves the spheres can test each one as it writes it
+/// ([`Reference::moved_too_far`]) and pass the verdict to [`BroadPhase::update_judged`],
+/// instead of the broad phase reading every centre again.
+#[derive(Debug, Clone, Copy)]
+pub struct Reference<'a> {
+    /// Centres at the last build, m.
+    pub centers: &'a [[f64; 3]],
+    /// Radii at the last build, m.
+    pub radii: &'a [f64],
+    /// Groups at the last build.
+    pub group: &'a [u32],
+    /// Half the Verlet skin, m.
+    pub half_skin_m: f64,
+}
+
+impl Reference<'_> {
+    /// Whether sphere `k`, now at `center` with radius `radius` in group `group`, asks for a
+    /// rebuild ([`sphere_moved_too_far`]).
+    #[inline(always)]
+    pub fn moved_too_far(&self, k: usize, center: [f64; 3], radius: f64, group: u32) -> bool {
+        sphere_moved_too_far(
+            (center, radius, group),
+            (self.centers[k], self.radii[k], self.group[k]),
+            self.half_skin_m,
+        )
+    }
+
+    /// The reference of spheres `range` alone (its indices start at 0).
+    pub fn part(&self, range: std::ops::Range<usize>) -> Self {
+        Self {
+            centers: &self.centers[range.clone()],
+            radii: &self.radii[range.clone()],
+            group: &self.group[range],
+            half_skin_m: self.half_skin_m,
+        }
+    }
+}
+
+/// Whether a sphere now at (centre, radius, group) asks for a rebuild of a list built with it
+/// at `then`: drift |Δx| + max(Δr, 0) beyond `half_skin_m`, a new group, or a NaN.
+#[inline(always)]
+pub fn sphere_moved_too_far(
+    now: ([f64; 3], f64, u32),
+    then: ([f64; 3], f64, u32),
+    half_skin_m: f64,
+) -> bool {
+    let ((c, r, g), (c0, r0, g0)) = (now, then);
+    let d = [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]];
+    let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let grow = r - r0;
+    let half = half_skin_m;
+    // NaN (position or radius) also asks for a rebuild; the common no-growth case needs no
+    // square root.
+    d2.is_nan()
+        | grow.is_nan()
+        | (g != g0)
+        | if grow > 0.0 {
+            d2.sqrt() + grow > half
+        } else {
+            d2 > half * half
+        }
+}
+
 /// Candidate sphere pairs for the narrow phase, kept as a Verlet list.
 pub struct BroadPhase {
     skin: f64,
@@ -81,23 +145,36 @@ impl BroadPhase {
         group: &[u32],
         force: bool,
     ) -> bool {
-        let n = centers.len();
-        assert!(
-            radii.len() == n && group.len() == n,
-            "broad phase: {n} centres but {} radii and {} groups",
-            radii.len(),
-            group.len()
-        );
-        assert!(
-            n <= u32::MAX as usize,
-            "broad phase: more than 2^32 spheres"
-        );
+        check_lengths(centers, radii, group);
         let stale = force
             || !self.built
-            || n != self.ref_centers.len()
-            || self.drift_exceeded(centers, radii)
-            || group != self.ref_group.as_slice();
-        if !stale {
+            || centers.len() != self.ref_centers.len()
+            || self.drift_exceeded(centers, radii, group);
+        self.update_judged(centers, radii, group, stale)
+    }
+
+    /// What the list was built against; `None` before the first build.
+    pub fn reference(&self) -> Option<Reference<'_>> {
+        self.built.then_some(Reference {
+            centers: &self.ref_centers,
+            radii: &self.ref_radii,
+            group: &self.ref_group,
+            half_skin_m: 0.5 * self.skin,
+        })
+    }
+
+    /// As [`update`](Self::update), with the drift, growth and group test already made by the
+    /// caller for every sphere against [`reference`](Self::reference): `stale` is its verdict
+    /// (or `force`). Still rebuilds when the list was never built or the sphere count changed.
+    pub fn update_judged(
+        &mut self,
+        centers: &[[f64; 3]],
+        radii: &[f64],
+        group: &[u32],
+        stale: bool,
+    ) -> bool {
+        check_lengths(centers, radii, group);
+        if !(stale || !self.built || centers.len() != self.ref_centers.len()) {
             return false;
         }
         self.rebuild(centers, radii, group);
@@ -126,31 +203,30 @@ impl BroadPhase {
 
     /// True when some sphere drifted more than skin/2 since the last build (NaN counts as
     /// drifted, so a broken state is rebuilt rather than trusted).
-    fn drift_exceeded(&self, centers: &[[f64; 3]], radii: &[f64]) -> bool {
+    fn drift_exceeded(&self, centers: &[[f64; 3]], radii: &[f64], group: &[u32]) -> bool {
         use rayon::prelude::*;
-        let half = 0.5 * self.skin;
+        let Some(reference) = self.reference() else {
+            return true;
+        };
         // Plain loops over fixed chunks, no early exit: the compiler keeps them branch-free
         // (an element-wise parallel iterator called a closure per sphere).
         const CHUNK: usize = 2048;
         centers.par_chunks(CHUNK).enumerate().any(|(chunk, c)| {
             let base = chunk * CHUNK;
-            let r = &radii[base..base + c.len()];
-            let c0 = &self.ref_centers[base..base + c.len()];
-            let r0 = &self.ref_radii[base..base + c.len()];
+            let range = base..base + c.len();
+            let then = reference.part(range.clone());
             let mut stale = false;
-            for k in 0..c.len() {
-                let d = [c[k][0] - c0[k][0], c[k][1] - c0[k][1], c[k][2] - c0[k][2]];
-                let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-                let grow = r[k] - r0[k];
-                // NaN (position or radius) also asks for a rebuild; the common no-growth
-                // case needs no square root.
-                stale |= d2.is_nan()
-                    | grow.is_nan()
-                    | if grow > 0.0 {
-                        d2.sqrt() + grow > half
-                    } else {
-                        d2 > half * half
-                    };
+            for (k, ((&x, &r), &g)) in c
+                .iter()
+                .zip(&radii[range.clone()])
+                .zip(&group[range])
+                .enumerate()
+            {
+                stale |= sphere_moved_too_far(
+                    (x, r, g),
+                    (then.centers[k], then.radii[k], then.group[k]),
+                    then.half_skin_m,
+                );
             }
             stale
         })
@@ -178,6 +254,21 @@ impl BroadPhase {
         self.rebuilds += 1;
         self.built = true;
     }
+}
+
+/// One radius and one group per centre, and sphere indices that fit the pair list's `u32`.
+fn check_lengths(centers: &[[f64; 3]], radii: &[f64], group: &[u32]) {
+    let n = centers.len();
+    assert!(
+        radii.len() == n && group.len() == n,
+        "broad phase: {n} centres but {} radii and {} groups",
+        radii.len(),
+        group.len()
+    );
+    assert!(
+        n <= u32::MAX as usize,
+        "broad phase: more than 2^32 spheres"
+    );
 }
 
 impl std::fmt::Debug for BroadPhase {

@@ -295,3 +295,58 @@ fn buffers_are_reused_and_results_stable_across_rebuilds() {
     }
     assert_eq!(bp.pairs().as_ptr(), ptr, "pair buffer was reallocated");
 }
+
+proptest! {
+    /// A caller that judges each sphere against `reference()` as it moves it, and passes the
+    /// verdict to `update_judged`, rebuilds exactly when `update` would: for any moves, growth
+    /// and change of group since the build.
+    #[test]
+    fn judging_each_sphere_rebuilds_as_update_does(
+        spheres in prop::collection::vec(
+            ((-0.05f64..0.05, -0.05f64..0.05, -0.05f64..0.05), 0.0005f64..0.02, 0u32..4),
+            1..40,
+        ),
+        moves in prop::collection::vec(
+            ((-1e-3f64..1e-3, -1e-3f64..1e-3, -1e-3f64..1e-3), -1e-4f64..3e-4, 0u32..20),
+            1..40,
+        ),
+        skin in 1e-4f64..0.002,
+        scale in prop_oneof![Just(0.0), 0.0f64..1.0],
+    ) {
+        let mut c: Vec<[f64; 3]> = spheres.iter().map(|s| [s.0 .0, s.0 .1, s.0 .2]).collect();
+        let mut r: Vec<f64> = spheres.iter().map(|s| s.1).collect();
+        let mut g: Vec<u32> = spheres.iter().map(|s| s.2).collect();
+        let (c0, r0, g0) = (c.clone(), r.clone(), g.clone());
+        let (mut judged, mut plain) = (BroadPhase::new(skin), BroadPhase::new(skin));
+        judged.update(&c, &r, &g, false);
+        plain.update(&c, &r, &g, false);
+        // one move per sphere (cycling through the moves), scaled down to none at all so that a
+        // change of group alone is tried too
+        for (k, m) in moves.iter().cycle().take(c.len()).enumerate() {
+            c[k] = [
+                c[k][0] + scale * m.0 .0,
+                c[k][1] + scale * m.0 .1,
+                c[k][2] + scale * m.0 .2,
+            ];
+            r[k] = (r[k] + scale * m.1).max(1e-4);
+            if m.2 == 0 {
+                g[k] += 1;
+            }
+        }
+        let reference = judged.reference().expect("built");
+        let stale = (0..c.len()).any(|k| reference.moved_too_far(k, c[k], r[k], g[k]));
+        let rebuilt = judged.update_judged(&c, &r, &g, stale);
+        prop_assert_eq!(rebuilt, plain.update(&c, &r, &g, false));
+        prop_assert_eq!(judged.pairs(), plain.pairs());
+        // and both rebuild exactly on the documented criterion
+        let expected = (0..c.len()).any(|k| {
+            let drift = ((c[k][0] - c0[k][0]).powi(2)
+                + (c[k][1] - c0[k][1]).powi(2)
+                + (c[k][2] - c0[k][2]).powi(2))
+            .sqrt()
+                + (r[k] - r0[k]).max(0.0);
+            drift > 0.5 * skin || g[k] != g0[k]
+        });
+        prop_assert_eq!(rebuilt, expected);
+    }
+}

@@ -1,5 +1,6 @@
 //! The world: bodies, spheres, walls and contacts, and the time step that advances them.
 
+use ballast_contact::broad_phase::sphere_moved_too_far;
 use ballast_contact::broad_phase::BroadPhase;
 use ballast_contact::{Law, PairParameters};
 use ballast_core::{Material, Vec3};
@@ -270,8 +271,10 @@ impl World {
             Some(mr) if !outer => mr.first_slow_sphere as usize,
             _ => self.spheres.len(),
         };
-        self.update_sphere_positions_of(moving);
-        self.update_contact_lists(false);
+        // In a plain step every centre is rewritten, and judged for the neighbour list as it is.
+        let judged = moving == self.spheres.len();
+        let stale = self.update_sphere_positions_of(moving, judged);
+        self.update_contact_lists_judged(false, judged.then_some(stale));
         self.compute_contact_forces(outer)?;
         self.sum_wall_forces();
         if self.bonds.is_empty() {
@@ -336,22 +339,29 @@ impl World {
 
     /// World centres of the spheres from the bodies' state.
     pub(crate) fn update_sphere_positions(&mut self) {
-        self.update_sphere_positions_of(self.spheres.len());
+        self.update_sphere_positions_of(self.spheres.len(), false);
     }
 
-    /// World centres of spheres `..n` from the bodies' state.
-    fn update_sphere_positions_of(&mut self, n: usize) {
+    /// World centres of spheres `..n` from the bodies' state. With `judge` (and `n` all the
+    /// spheres), also whether one of them moved, grew or changed body too far for the
+    /// neighbour list (`Reference::moved_too_far`), tested as each centre is written: the
+    /// broad phase then need not read every centre again (a tenth of a step's L2 misses).
+    fn update_sphere_positions_of(&mut self, n: usize, judge: bool) -> bool {
         use rayon::prelude::*;
         let b = &self.bodies;
         let s = &mut self.spheres;
-        let (body, offset) = (&s.body, &s.offset);
+        let reference = self
+            .broad
+            .reference()
+            .filter(|r| judge && n == s.pos.len() && r.centers.len() == n);
+        let (body, offset, radius) = (&s.body, &s.offset, &s.radius);
         s.pos[..n]
             .par_chunks_mut(SPHERE_CHUNK)
             .enumerate()
-            .for_each(|(chunk, pos)| {
-                let base = chunk * SPHERE_CHUNK;
-                let body = &body[base..base + pos.len()];
-                let offset = &offset[base..base + pos.len()];
+            .map(|(chunk, pos)| {
+                let range = chunk * SPHERE_CHUNK..chunk * SPHERE_CHUNK + pos.len();
+                let body = &body[range.clone()];
+                let offset = &offset[range.clone()];
                 // Fixed chunks with a plain loop (an element-wise parallel iterator called a
                 // closure per sphere). A clump's spheres are consecutive: its rotation matrix
                 // is made once for all of them (nine products per sphere, not a quaternion
@@ -371,21 +381,49 @@ impl World {
                     };
                     *p = x.into();
                 }
-            });
+                // The chunk's centres are still in cache: judge them now rather than in a
+                // second sweep over all of them.
+                let Some(reference) = &reference else {
+                    return false;
+                };
+                let then = reference.part(range.clone());
+                let mut stale = false;
+                for ((((&c, &body), &r), &c0), (&r0, &g0)) in pos
+                    .iter()
+                    .zip(body)
+                    .zip(&radius[range])
+                    .zip(then.centers)
+                    .zip(then.radii.iter().zip(then.group))
+                {
+                    stale |= sphere_moved_too_far((c, r, body), (c0, r0, g0), then.half_skin_m);
+                }
+                stale
+            })
+            // every chunk runs (its centres must be written): no short-circuit
+            .reduce(|| false, |a, b| a | b)
+            || (judge && reference.is_none())
     }
 
     pub(crate) fn update_contact_lists(&mut self, force: bool) {
+        self.update_contact_lists_judged(force, None);
+    }
+
+    /// [`Self::update_contact_lists`], with the spheres' drift already judged (`Some(stale)`)
+    /// by [`Self::update_sphere_positions_of`].
+    fn update_contact_lists_judged(&mut self, force: bool, judged: Option<bool>) {
         let half_skin = 0.5 * self.skin_m;
         let walls_moved = self
             .walls
             .iter()
             .any(|w| w.moved_since_build_m.norm() > half_skin);
-        let rebuilt = self.broad.update(
-            &self.spheres.pos,
-            &self.spheres.radius,
-            &self.spheres.body,
-            force || walls_moved,
-        );
+        let (pos, radius, body) = (&self.spheres.pos, &self.spheres.radius, &self.spheres.body);
+        let rebuilt = match judged {
+            Some(stale) => {
+                self.broad
+                    .update_judged(pos, radius, body, force || walls_moved || stale)
+            }
+            None => self.broad.update(pos, radius, body, force || walls_moved),
+        };
         if rebuilt {
             self.contacts
                 .adopt_pairs(self.broad.pairs(), self.spheres.len());
