@@ -271,7 +271,8 @@ impl World {
             Some(mr) if !outer => mr.first_slow_sphere as usize,
             _ => self.spheres.len(),
         };
-        // In a plain step every centre is rewritten, and judged for the neighbour list as it is.
+        // In a plain step every centre is rewritten, and judged for the neighbour list as it is
+        // written (between outer steps of a split world the broad phase judges them itself).
         let judged = moving == self.spheres.len();
         let stale = self.update_sphere_positions_of(moving, judged);
         self.update_contact_lists_judged(false, judged.then_some(stale));
@@ -344,8 +345,9 @@ impl World {
 
     /// World centres of spheres `..n` from the bodies' state. With `judge` (and `n` all the
     /// spheres), also whether one of them moved, grew or changed body too far for the
-    /// neighbour list (`Reference::moved_too_far`), tested as each centre is written: the
-    /// broad phase then need not read every centre again (a tenth of a step's L2 misses).
+    /// neighbour list (`Reference::moved_too_far`), tested chunk by chunk right after the
+    /// chunk's centres are written: the broad phase then need not read every centre again
+    /// (6 % of a step's L2 read misses on the loaded bench bed).
     fn update_sphere_positions_of(&mut self, n: usize, judge: bool) -> bool {
         use rayon::prelude::*;
         let b = &self.bodies;
