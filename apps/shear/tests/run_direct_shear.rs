@@ -79,6 +79,22 @@ fn run_writes_curve_summary_and_states() {
     let st = shear_run(&[scene.to_str().unwrap()], &out);
     assert!(!st.status.success());
     assert!(String::from_utf8_lossy(&st.stderr).contains("stiffness"));
+    // A ballast rolling friction below zero is named with its material.
+    std::fs::write(
+        &scene,
+        std::fs::read_to_string(&scene)
+            .unwrap()
+            .replace("[walls]\nstiffness = 1\n", "[walls]\n")
+            .replace("[ballast]\n", "[ballast]\nrolling_friction = -0.1\n"),
+    )
+    .unwrap();
+    let st = shear_run(&[scene.to_str().unwrap()], &out);
+    assert!(!st.status.success());
+    let err = String::from_utf8_lossy(&st.stderr);
+    assert!(
+        err.contains("rolling_friction") && err.contains("ballast"),
+        "{err}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

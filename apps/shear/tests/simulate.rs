@@ -60,37 +60,51 @@ fn scene_error(name: &str, text: &str) -> String {
 
 #[test]
 fn bad_scenes_name_the_field() {
-    let e = scene_error(
-        "unknown",
-        &BASE.replace("friction = 0.5", "friction = 0.5\ncolour = 3"),
+    let clump = format!(
+        "{BASE}\n[[clump]]\ntemplate = \"missing.json\"\nmaterial = \"glass\"\nposition_m = [0.0, 0.0, 0.2]\n"
     );
-    assert!(e.contains("colour") && e.contains("scene.toml"), "{e}");
-    let e = scene_error(
-        "material",
-        &BASE.replace(
-            "material = \"glass\"\nradius",
-            "material = \"steel\"\nradius",
+    let one_sided = format!(
+        "{BASE}\n[[wall]]\nkind = \"rectangle\"\ncentre_m = [0.0, 0.0, 0.0]\nhalf_extents_m = [0.1, 0.1]\nu_axis = [1.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\none_sided = \"yes\"\n"
+    );
+    // (case, scene text, what the error must name)
+    let cases: Vec<(&str, String, &[&str])> = vec![
+        (
+            "unknown",
+            BASE.replace("friction = 0.5", "friction = 0.5\ncolour = 3"),
+            &["colour", "scene.toml"],
         ),
-    );
-    assert!(
-        e.contains("sphere[0].material") && e.contains("steel"),
-        "{e}"
-    );
-    let e = scene_error("stiffness", &BASE.replace("kn_n_m = 1e6", "kn_n_m = -1e6"));
-    assert!(e.contains("kn_n_m") && e.contains("glass"), "{e}");
-    let e = scene_error(
-        "dt",
-        &BASE.replace("safety_factor = 0.2", "time_step_s = 1.0"),
-    );
-    assert!(e.contains("critical time step") && e.contains("1e0"), "{e}");
-    let e = scene_error(
-        "template",
-        &format!("{BASE}\n[[clump]]\ntemplate = \"missing.json\"\nmaterial = \"glass\"\nposition_m = [0.0, 0.0, 0.2]\n"),
-    );
-    assert!(
-        e.contains("clump[0].template") && e.contains("missing.json"),
-        "{e}"
-    );
+        (
+            "material",
+            BASE.replace(
+                "material = \"glass\"\nradius",
+                "material = \"steel\"\nradius",
+            ),
+            &["sphere[0].material", "steel"],
+        ),
+        (
+            "stiffness",
+            BASE.replace("kn_n_m = 1e6", "kn_n_m = -1e6"),
+            &["kn_n_m", "glass"],
+        ),
+        (
+            "rolling",
+            BASE.replace("friction = 0.5", "friction = 0.5\nrolling_friction = -0.2"),
+            &["rolling_friction", "glass"],
+        ),
+        (
+            "dt",
+            BASE.replace("safety_factor = 0.2", "time_step_s = 1.0"),
+            &["critical time step", "1e0"],
+        ),
+        ("template", clump, &["clump[0].template", "missing.json"]),
+        ("one_sided", one_sided, &["one_sided", "line"]),
+    ];
+    for (name, text, needles) in cases {
+        let e = scene_error(name, &text);
+        for n in needles {
+            assert!(e.contains(n), "{name}: does not name {n}: {e}");
+        }
+    }
     let e = scene_error("syntax", "[simulation\nduration_s = 1");
     assert!(e.contains("line 1") || e.contains("1:"), "{e}");
 }

@@ -24,9 +24,10 @@ pub use levels::LevelInfo;
 pub const DEFAULT_LEVEL_RATIO: f64 = 2.0;
 
 /// What the list was built against: the centres, radii and groups of the last build, and half
-/// the skin. A caller that moves the spheres can test each one as it writes it
-/// ([`Reference::moved_too_far`]) and pass the verdict to [`BroadPhase::update_judged`],
-/// instead of the broad phase reading every centre again.
+/// the skin. A caller that moves the spheres can test them as it writes them
+/// ([`sphere_moved_too_far`], a chunk at a time with [`Reference::part`]) and pass the
+/// verdict to [`BroadPhase::update_judged`], instead of the broad phase reading every centre
+/// again.
 #[derive(Debug, Clone, Copy)]
 pub struct Reference<'a> {
     /// Centres at the last build, m.
@@ -40,17 +41,6 @@ pub struct Reference<'a> {
 }
 
 impl Reference<'_> {
-    /// Whether sphere `k`, now at `center` with radius `radius` in group `group`, asks for a
-    /// rebuild ([`sphere_moved_too_far`]).
-    #[inline(always)]
-    pub fn moved_too_far(&self, k: usize, center: [f64; 3], radius: f64, group: u32) -> bool {
-        sphere_moved_too_far(
-            (center, radius, group),
-            (self.centers[k], self.radii[k], self.group[k]),
-            self.half_skin_m,
-        )
-    }
-
     /// The reference of spheres `range` alone (its indices start at 0).
     pub fn part(&self, range: std::ops::Range<usize>) -> Self {
         Self {

@@ -1,7 +1,7 @@
 //! Broad phase against an O(n²) reference: exact pair sets, the skin criterion, groups, and
 //! thread-count independence.
 
-use ballast_contact::broad_phase::BroadPhase;
+use ballast_contact::broad_phase::{sphere_moved_too_far, BroadPhase};
 use ballast_core::Rng;
 use proptest::prelude::*;
 
@@ -334,7 +334,13 @@ proptest! {
             }
         }
         let reference = judged.reference().expect("built");
-        let stale = (0..c.len()).any(|k| reference.moved_too_far(k, c[k], r[k], g[k]));
+        let stale = (0..c.len()).any(|k| {
+            sphere_moved_too_far(
+                (c[k], r[k], g[k]),
+                (reference.centers[k], reference.radii[k], reference.group[k]),
+                reference.half_skin_m,
+            )
+        });
         let rebuilt = judged.update_judged(&c, &r, &g, stale);
         prop_assert_eq!(rebuilt, plain.update(&c, &r, &g, false));
         prop_assert_eq!(judged.pairs(), plain.pairs());

@@ -169,6 +169,8 @@ struct PairInputs<'a> {
     params: &'a [ballast_contact::PairParameters],
     laws: &'a [ballast_contact::Law],
     n_materials: usize,
+    /// Every material pair uses the linear law (the pair loop then holds that law alone).
+    all_linear: bool,
 }
 
 /// The worst overlap of a set of chunks (fraction of the radius, pair index) and whether any
@@ -225,11 +227,6 @@ impl PairInputs<'_> {
             self.force(idx, kin, hist)
         }
     }
-
-    /// Whether every material pair uses the linear law.
-    fn all_linear(&self) -> bool {
-        self.laws.iter().all(|l| *l == Law::Linear)
-    }
 }
 
 impl ChunkStats {
@@ -252,7 +249,7 @@ fn sphere_pairs(
     span: Span,
     stats: &mut Vec<ChunkStats>,
 ) -> (f64, u32, bool) {
-    if w.all_linear() {
+    if w.all_linear {
         sphere_pairs_of::<true>(w, c, span, stats)
     } else {
         sphere_pairs_of::<false>(w, c, span, stats)
@@ -464,6 +461,7 @@ impl World {
             params: &self.pair_params,
             laws: &self.laws,
             n_materials: self.materials.len(),
+            all_linear: self.laws.iter().all(|l| *l == Law::Linear),
         };
         let c = &mut self.contacts;
         c.ensure_live();

@@ -345,7 +345,7 @@ impl World {
 
     /// World centres of spheres `..n` from the bodies' state. With `judge` (and `n` all the
     /// spheres), also whether one of them moved, grew or changed body too far for the
-    /// neighbour list (`Reference::moved_too_far`), tested chunk by chunk right after the
+    /// neighbour list (`sphere_moved_too_far`), tested chunk by chunk right after the
     /// chunk's centres are written: the broad phase then need not read every centre again
     /// (6 % of a step's L2 read misses on the loaded bench bed).
     fn update_sphere_positions_of(&mut self, n: usize, judge: bool) -> bool {

@@ -19,14 +19,8 @@ fn run_sphere(theta: f64, mu: f64) -> (f64, f64) {
     let r = 0.01;
     let mat = material("ball", 1e6, 1e6, mu, 0.3);
     let floor = material("floor", 1e7, 1e7, mu, 0.3);
-    let k = 1e6 * 1e7 / 1.1e7;
-    let m = sphere_mass(r, 2500.0);
     let (n, down) = slope(theta);
-    let delta = m * G * theta.cos() / k;
-    let mut b = builder(vec![mat, floor], 2e-5);
-    b.gravity_m_s2 = Vec3::new(0.0, 0.0, -G);
-    b.bodies.push(BodyDef::sphere(r, 0, n * (r - delta)));
-    b.walls.push(plane(Vec3::zeros(), n, 1));
+    let b = sphere_on_slope(theta, r, mat, floor, 2e-5);
     let mut w = b.build().unwrap();
     let x0 = w.bodies.pos[0];
     let t_end = 0.2;

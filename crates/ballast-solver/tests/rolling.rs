@@ -24,14 +24,7 @@ fn incline(theta: f64, mu_r: f64, zeta: f64, law: Option<Law>) -> World {
     let mut ball = material("ball", 1e6, 1e6, 0.5, zeta);
     ball.rolling_friction = mu_r;
     let floor = material("floor", 1e7, 1e7, 0.5, zeta);
-    let k = 1e6 * 1e7 / 1.1e7;
-    let m = sphere_mass(R, 2500.0);
-    let (n, _) = slope(theta);
-    let delta = m * G * theta.cos() / k;
-    let mut b = builder(vec![ball, floor], 2e-5);
-    b.gravity_m_s2 = Vec3::new(0.0, 0.0, -G);
-    b.bodies.push(BodyDef::sphere(R, 0, n * (R - delta)));
-    b.walls.push(plane(Vec3::zeros(), n, 1));
+    let mut b = sphere_on_slope(theta, R, ball, floor, 2e-5);
     if let Some(l) = law {
         b.laws.push(((0, 1), l));
     }

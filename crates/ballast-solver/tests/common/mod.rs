@@ -53,6 +53,28 @@ pub fn sphere_at(r: f64, mat: usize, x: Vec3, v: Vec3) -> BodyDef {
     d
 }
 
+/// A sphere of radius `r_m` (material 0, `ball`) resting at its static overlap on a plane
+/// through the origin inclined at θ about y (material 1, `floor`), under gravity 9.81 m/s²,
+/// with time step `dt`.
+pub fn sphere_on_slope(
+    theta: f64,
+    r_m: f64,
+    ball: Material,
+    floor: Material,
+    dt: f64,
+) -> WorldBuilder {
+    let g = 9.81;
+    let k = ball.kn_n_m * floor.kn_n_m / (ball.kn_n_m + floor.kn_n_m);
+    let m = sphere_mass(r_m, ball.density_kg_m3);
+    let (n, _) = slope(theta);
+    let delta = m * g * theta.cos() / k;
+    let mut b = builder(vec![ball, floor], dt);
+    b.gravity_m_s2 = Vec3::new(0.0, 0.0, -g);
+    b.bodies.push(BodyDef::sphere(r_m, 0, n * (r_m - delta)));
+    b.walls.push(plane(Vec3::zeros(), n, 1));
+    b
+}
+
 /// A plane inclined at θ about y: its unit normal and the unit vector down the slope.
 pub fn slope(theta: f64) -> (Vec3, Vec3) {
     let n = Vec3::new(theta.sin(), 0.0, theta.cos());
