@@ -3,6 +3,11 @@
 #
 #   benches/peers/run_liggghts.sh [steps] [bin|multi] [settle_steps]
 #
+# Checks that LIGGGHTS computed the sphere pairs: it prints the neighbour pairs and contacts
+# LIGGGHTS reports and fails when there are none. With `multi`, LIGGGHTS-PUBLIC 3.8 builds an
+# empty neighbour list for this one-type granular deck ("Total # of neighbors = 0", no contacts,
+# the bed falls through itself): its timing then measures no pair work at all. Use `bin`.
+#
 # settle_steps (default 4000) picks the bed as `shear bench --settle-steps` does: 24000 gives
 # the loaded bed (0.84 contacts per sphere against 0.14).
 #
@@ -32,4 +37,11 @@ mpirun -np 2 --allow-run-as-root --oversubscribe liggghts -echo none -screen non
 # The second "Loop time" is the timed run.
 loop=$(grep "^Loop time" "$log" | tail -1)
 echo "$loop"
+neigh=$(grep "^Total # of neighbors" "$log" | tail -1 | awk '{print $NF}')
+contacts=$(awk '/^ +Step +Atoms/ {getline; c=$4} END {print c}' "$log")
+echo "LIGGGHTS: $neigh neighbour pairs, $((contacts / 2)) touching sphere pairs at the start of the timed steps"
+if [ "${neigh:-0}" -eq 0 ]; then
+    echo "LIGGGHTS built no neighbour pairs (neighbor style $nstyle): its time measures no pair work" >&2
+    exit 1
+fi
 printf '%s\n' "$loop" | awk '{t=$4; n=$9; a=$12; printf "LIGGGHTS 2 ranks: %.4f s per step, %.3e sphere-steps/s\n", t/n, a*n/t}'

@@ -67,6 +67,10 @@ pub struct BenchArgs {
     /// Settle again even when a cached bed exists.
     #[arg(long)]
     pub no_cache: bool,
+    /// Integrate the orientations of the spheres of the sphere bed in the timed steps (`false`:
+    /// as LIGGGHTS' `nve/sphere` and PFC3D's default, which do not; the motion is the same).
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    pub sphere_orientation: bool,
     /// Also write the settled sphere bed as a LAMMPS/LIGGGHTS data file (atom_style granular).
     #[arg(long)]
     pub write_lammps: Option<PathBuf>,
@@ -463,6 +467,7 @@ fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, Strin
         let mut w = builder(bed, args.local_damping)
             .build()
             .map_err(|e| e.to_string())?;
+        w.sphere_orientation = args.sphere_orientation;
         for _ in 0..5 {
             w.step().map_err(|e| e.to_string())?;
         }
@@ -497,10 +502,13 @@ fn bench_bed(mut bed: Bed, args: &BenchArgs) -> Result<(), String> {
         "  {} spheres, box {:.3} × {:.3} × {:.3} m, dt = {:.4e} s (0.2 × critical), skin {:.2e} m",
         n_spheres, bed.box_m[0], bed.box_m[1], bed.box_m[2], w.dt_s, w.skin_m
     );
+    let with_walls = snapshot.iter().filter(|c| c.wall.is_some()).count();
     println!(
-        "  candidate pairs per sphere {:.2}, contacts per sphere {:.2} (incl. walls)",
+        "  candidate pairs per sphere {:.2}, contacts per sphere {:.2} (incl. walls): {} sphere pairs, {} wall contacts",
         w.candidate_pairs() as f64 / n_spheres as f64,
-        active as f64 / n_spheres as f64
+        active as f64 / n_spheres as f64,
+        active - with_walls,
+        with_walls
     );
     if bed.kind == "spheres" {
         if let Some(path) = &args.write_lammps {
@@ -623,8 +631,8 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         return Err("--threads: thread counts must be ≥ 1".into());
     }
     println!(
-        "shear bench: {} timed steps per measurement, threads {:?}, {} round(s), local damping {}",
-        args.steps, args.threads, args.rounds, args.local_damping
+        "shear bench: {} timed steps per measurement, threads {:?}, {} round(s), local damping {}, sphere orientation {}",
+        args.steps, args.threads, args.rounds, args.local_damping, args.sphere_orientation
     );
     if args.spheres > 0 {
         bench_bed(sphere_bed(args.spheres, args.seed), &args)?;

@@ -44,7 +44,8 @@ radius_m = 0.01
 position_m = [0.0, 0.0, 0.05]
 "#;
 
-fn scene_error(name: &str, text: &str) -> String {
+/// Write `text` as a scene and run `shear simulate` on it: (success, stderr, output folder).
+fn simulate_text(name: &str, text: &str) -> (bool, String, PathBuf) {
     let d = tmp(name);
     let p = d.join("scene.toml");
     std::fs::write(&p, text).unwrap();
@@ -53,6 +54,11 @@ fn scene_error(name: &str, text: &str) -> String {
         .arg(&p)
         .arg("--out")
         .arg(d.join("out")));
+    (ok, err, d.join("out"))
+}
+
+fn scene_error(name: &str, text: &str) -> String {
+    let (ok, err, _) = simulate_text(name, text);
     assert!(!ok, "{name}: must fail");
     assert!(!err.contains("panicked"), "{name}: {err}");
     err
@@ -98,6 +104,14 @@ fn bad_scenes_name_the_field() {
         ),
         ("template", clump, &["clump[0].template", "missing.json"]),
         ("one_sided", one_sided, &["one_sided", "line"]),
+        (
+            "sphere_orientation",
+            BASE.replace(
+                "output_every_steps = 10",
+                "output_every_steps = 10\nsphere_orientation = \"no\"",
+            ),
+            &["sphere_orientation", "line"],
+        ),
     ];
     for (name, text, needles) in cases {
         let e = scene_error(name, &text);
@@ -107,6 +121,40 @@ fn bad_scenes_name_the_field() {
     }
     let e = scene_error("syntax", "[simulation\nduration_s = 1");
     assert!(e.contains("line 1") || e.contains("1:"), "{e}");
+}
+
+/// `sphere_orientation = false`: a spinning sphere keeps its quaternion in `trace.csv` (and
+/// its spin); by default it turns.
+#[test]
+fn sphere_orientation_can_be_left_untracked() {
+    let qw_at_end = |track: &str| {
+        let text = BASE
+            .replace(
+                "output_every_steps = 10",
+                &format!("output_every_steps = 10\nsphere_orientation = {track}"),
+            )
+            .replace(
+                "position_m = [0.0, 0.0, 0.05]",
+                "position_m = [0.0, 0.0, 0.05]\nangular_velocity_rad_s = [0.0, 0.0, 100.0]",
+            );
+        let (ok, err, out) = simulate_text(&format!("orientation-{track}"), &text);
+        assert!(ok, "{err}");
+        let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+        let last: Vec<f64> = trace
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        // qw and the spin wz (columns 6 and 15)
+        (last[6], last[15])
+    };
+    let (on, off) = (qw_at_end("true"), qw_at_end("false"));
+    assert_eq!(off, (1.0, 100.0));
+    // 100 rad/s for 1 ms: turned by 0.1 rad about z, qw = cos(0.05)
+    assert!((on.0 - 0.05f64.cos()).abs() < 1e-3, "qw = {}", on.0);
+    assert_eq!(on.1, 100.0);
 }
 
 fn rows_after(path: &Path, step: u64) -> Vec<String> {

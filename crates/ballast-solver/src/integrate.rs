@@ -164,6 +164,8 @@ struct Motion {
     dt: f64,
     alpha: f64,
     domain: Option<(Vec3, Vec3)>,
+    /// Turn single-sphere bodies' orientations ([`World::sphere_orientation`]).
+    sphere_turn: bool,
 }
 
 /// One body's state in the step.
@@ -229,7 +231,9 @@ fn advance(
     let w_old = *w;
     if isotropic {
         *w += t * (dt / inertia.x);
-        turn_by(q, *w * dt);
+        if m.sphere_turn {
+            turn_by(q, *w * dt);
+        }
     } else {
         let i = *inertia;
         // Body-frame angular momentum after the torque kick: I·(q⁻¹ω) + q⁻¹(T·Δt).
@@ -321,11 +325,13 @@ impl World {
             dt: self.dt_s,
             alpha: self.local_damping,
             domain: self.domain_m,
+            sphere_turn: self.sphere_orientation,
         };
         let slow_motion = Motion {
             dt: self.multirate.map_or(self.dt_s, |m| m.slow_dt_s(self.dt_s)),
             alpha: self.local_damping,
             domain: self.domain_m,
+            sphere_turn: self.sphere_orientation,
         };
         let g = self.gravity_m_s2;
         // `advance` stores the applied load exactly when it damps.

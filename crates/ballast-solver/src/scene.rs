@@ -71,8 +71,15 @@ pub struct SimulationSection {
     pub domain_min_m: Option<[f64; 3]>,
     /// Optional domain box, upper corner, m.
     pub domain_max_m: Option<[f64; 3]>,
+    /// Integrate the orientation of single spheres (`World::sphere_orientation`); `false`
+    /// leaves their quaternions in `trace.csv` at their initial values.
+    #[serde(default = "default_true")]
+    pub sphere_orientation: bool,
 }
 
+fn default_true() -> bool {
+    true
+}
 fn default_output() -> u64 {
     100
 }
@@ -269,6 +276,7 @@ impl Scene {
             local_damping: sim.local_damping,
             time_step,
             skin_fraction: sim.skin_fraction,
+            sphere_orientation: sim.sphere_orientation,
             ..WorldBuilder::default()
         };
         b.domain_m = match (sim.domain_min_m, sim.domain_max_m) {

@@ -34,6 +34,8 @@ pub struct WorldBuilder {
     pub domain_m: Option<(Vec3, Vec3)>,
     /// Largest overlap allowed, as a fraction of the smaller radius, before the run stops.
     pub max_overlap_fraction: f64,
+    /// Integrate the orientation of single-sphere bodies (see [`World::sphere_orientation`]).
+    pub sphere_orientation: bool,
 }
 
 impl Default for WorldBuilder {
@@ -49,6 +51,7 @@ impl Default for WorldBuilder {
             laws: Vec::new(),
             domain_m: None,
             max_overlap_fraction: 0.5,
+            sphere_orientation: true,
         }
     }
 }
@@ -144,6 +147,7 @@ impl WorldBuilder {
             ledger: EnergyLedger::default(),
             domain_m: self.domain_m,
             max_overlap_fraction: self.max_overlap_fraction,
+            sphere_orientation: self.sphere_orientation,
             scratch: Scratch::default(),
             bonds: BondSet::default(),
             applied_is_unbalanced: false,
@@ -232,6 +236,13 @@ pub struct World {
     pub domain_m: Option<(Vec3, Vec3)>,
     /// Overlap limit as a fraction of the smaller radius.
     pub max_overlap_fraction: f64,
+    /// Turn each single-sphere body's orientation by its spin every step (on by default).
+    /// Off, as in PFC3D's default (orientation tracking off) and LIGGGHTS' `nve/sphere`, a
+    /// sphere keeps the quaternion it has: its spin is integrated and acts on its contacts as
+    /// before, only the turn of its (invisible) orientation is skipped. Nothing else depends on
+    /// it, so positions, velocities and spins are the same to the bit either way. Clumps
+    /// always turn.
+    pub sphere_orientation: bool,
     pub(crate) scratch: Scratch,
     pub(crate) bonds: BondSet,
     /// The last step had no local damping, so it did not store `bodies.applied_*`: the applied

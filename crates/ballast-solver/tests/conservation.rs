@@ -50,12 +50,10 @@ pub fn cloud(n: usize, seed: u64, zeta: f64) -> WorldBuilder {
     b
 }
 
-#[test]
-fn cloud_conserves_linear_and_angular_momentum() {
-    let mut w = cloud(60, 3, 0.2).build().unwrap();
-    let (p0, l0, scale) = momenta(&w);
+/// `steps` steps of a cloud, which must collide on the way.
+fn collide(w: &mut World, steps: usize) {
     let mut contacts_seen = 0;
-    for _ in 0..3000 {
+    for _ in 0..steps {
         w.step().unwrap();
         contacts_seen += w.snapshot_contacts().len();
     }
@@ -63,6 +61,13 @@ fn cloud_conserves_linear_and_angular_momentum() {
         contacts_seen > 1000,
         "the cloud must actually collide ({contacts_seen})"
     );
+}
+
+#[test]
+fn cloud_conserves_linear_and_angular_momentum() {
+    let mut w = cloud(60, 3, 0.2).build().unwrap();
+    let (p0, l0, scale) = momenta(&w);
+    collide(&mut w, 3000);
     let (p, l, _) = momenta(&w);
     // equal and opposite forces at a common point: exact up to round-off
     assert!((p - p0).norm() < 1e-12 * scale, "Δp = {}", (p - p0).norm());
@@ -75,6 +80,49 @@ fn cloud_conserves_linear_and_angular_momentum() {
 }
 
 /// Spheres dropped into a box with friction and dashpots.
+/// Without sphere orientation tracking the motion is the same to the bit; only the single
+/// spheres' quaternions stand still (clumps still turn). With it, spinning spheres turn.
+#[test]
+fn sphere_orientation_off_leaves_the_motion_and_the_clumps_alone() {
+    let run = |track: bool| {
+        let mut b = cloud(60, 5, 0.2);
+        b.sphere_orientation = track;
+        b.local_damping = 0.3;
+        let mut w = b.build().unwrap();
+        let q0 = w.bodies.q_wp.clone();
+        collide(&mut w, 2000);
+        (w, q0)
+    };
+    let ((on, q0), (off, _)) = (run(true), run(false));
+    let b = (&on.bodies, &off.bodies);
+    assert_eq!(b.0.pos, b.1.pos, "positions");
+    assert_eq!(b.0.vel, b.1.vel, "velocities");
+    assert_eq!(b.0.omega, b.1.omega, "spins");
+    let mut turned = 0;
+    for (k, (((&sphere, q_on), q_off), q_start)) in
+        b.0.isotropic
+            .iter()
+            .zip(&b.0.q_wp)
+            .zip(&b.1.q_wp)
+            .zip(&q0)
+            .enumerate()
+    {
+        if sphere {
+            assert_eq!(q_off, q_start, "sphere {k} turned without tracking");
+            turned += usize::from(q_on.angle_to(q_start) > 1e-3);
+        } else {
+            assert_eq!(q_on, q_off, "clump {k} turned differently");
+            assert!(q_on.angle_to(q_start) > 1e-3, "clump {k} did not turn");
+        }
+    }
+    // Every sphere starts spinning at up to 20 rad/s: over 0.02 s most turn by radians.
+    let spheres = b.0.isotropic.iter().filter(|&&i| i).count();
+    assert!(
+        turned * 10 > spheres * 9,
+        "{turned} of {spheres} spheres turned"
+    );
+}
+
 fn box_drop_dt(local_damping: f64, wall_friction: f64, mu: f64, zeta: f64, dt: f64) -> World {
     box_drop_sized(
         local_damping,
