@@ -60,6 +60,10 @@ pub struct RunArgs {
     /// Use equal-volume spheres instead of clumps.
     #[arg(long)]
     pub spheres: bool,
+    /// Seed of the specimen's random draws (sizes, templates, orientations, placement;
+    /// overrides specimen.seed): another seed, another specimen of the same gradation.
+    #[arg(long, conflicts_with = "specimen")]
+    pub seed: Option<u64>,
     /// Also run at half the shear rate on the same specimen and report the peak difference.
     #[arg(long)]
     pub rate_check: bool,
@@ -122,6 +126,9 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if args.spheres {
         scene.specimen.shape = Shape::Spheres;
+    }
+    if let Some(seed) = args.seed {
+        scene.specimen.seed = seed;
     }
     fouling::apply_overrides(&mut scene, args.fouling.as_deref(), args.vci, args.coating)?;
     if let Some(r) = args.fines_step_ratio {
@@ -643,4 +650,38 @@ fn shear_loop(
         ));
     }
     Ok(summary)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{load_scene, RunArgs};
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        run: RunArgs,
+    }
+
+    #[test]
+    fn seed_draws_another_specimen_and_cannot_reshear_a_saved_one() {
+        let parse =
+            |args: &[&str]| Cli::try_parse_from(std::iter::once("run").chain(args.iter().copied()));
+        let quick = load_scene(&parse(&[]).unwrap().run).unwrap();
+        let other = load_scene(&parse(&["--seed", "7"]).unwrap().run).unwrap();
+        assert_eq!(other.specimen.seed, 7);
+        assert_ne!(
+            quick.specimen.seed, 7,
+            "the built-in scene's own seed must differ"
+        );
+        // A saved specimen was drawn already: a seed for it is refused, naming both flags.
+        let err = parse(&["--seed", "7", "--specimen", "s.json"])
+            .err()
+            .expect("--seed with --specimen must be refused")
+            .to_string();
+        assert!(
+            err.contains("--seed") && err.contains("--specimen"),
+            "{err}"
+        );
+    }
 }
