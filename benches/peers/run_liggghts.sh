@@ -44,4 +44,4 @@ if [ "${neigh:-0}" -eq 0 ]; then
     echo "LIGGGHTS built no neighbour pairs (neighbor style $nstyle): its time measures no pair work" >&2
     exit 1
 fi
-printf '%s\n' "$loop" | awk '{t=$4; n=$9; a=$12; printf "LIGGGHTS 2 ranks: %.4f s per step, %.3e sphere-steps/s\n", t/n, a*n/t}'
+printf '%s\n' "$loop" | awk '{t=$4; n=$9; a=$12; printf "LIGGGHTS 2 ranks: %.4f s per step, %.3e sphere-steps/s (%.1f ns per sphere-step)\n", t/n, a*n/t, 1e9*t/(n*a)}'

@@ -352,8 +352,9 @@ fn write_curve(
 }
 
 /// Strength envelope of several runs (each a run directory with `curve.csv`, or a curve file
-/// itself), written to `out` as `envelope.json`, `envelope.csv` and a picture. `sigma_c_pa`
-/// defaults to 130 MPa.
+/// itself), written to `out` as `envelope.json`, `envelope.csv` and two pictures:
+/// `envelope.svg`/`.png` (the fit) and `curves.svg`/`.png` (the runs' τ–ε and εv–ε curves on
+/// common axes, a line per run). `sigma_c_pa` defaults to 130 MPa.
 pub fn analyze_envelope(
     runs: &[PathBuf],
     out: &Path,
@@ -362,6 +363,7 @@ pub fn analyze_envelope(
 ) -> Result<(StrengthEnvelope, Vec<PathBuf>), DataError> {
     let sigma_c = sigma_c_pa.unwrap_or(DEFAULT_SIGMA_C_PA);
     let mut points = Vec::new();
+    let mut curves = Vec::new();
     for run in runs {
         let path = if run.is_dir() {
             run.join("curve.csv")
@@ -383,6 +385,12 @@ pub fn analyze_envelope(
             normal_stress_pa: a.normal_stress_at_peak_kpa * 1e3,
             peak_shear_stress_pa: a.peak_shear_stress_kpa * 1e3,
         });
+        let label = format!(
+            "{} ({:.0} kPa)",
+            points.last().map_or("", |p| p.run.as_str()),
+            a.normal_stress_at_peak_kpa
+        );
+        curves.push((label, curve));
     }
     let env = fit_envelope(points, sigma_c).ok_or_else(|| {
         DataError::new(format!(
@@ -412,6 +420,12 @@ pub fn analyze_envelope(
     picture(
         &plots::EnvelopeFigure { envelope: &env },
         &out.join("envelope"),
+        opts,
+        &mut written,
+    )?;
+    picture(
+        &plots::CurvesFigure { runs: &curves },
+        &out.join("curves"),
         opts,
         &mut written,
     )?;

@@ -220,8 +220,23 @@ fn envelope_over_runs() {
         "envelope.csv",
         "envelope.svg",
         "envelope.png",
+        "curves.svg",
+        "curves.png",
     ] {
         assert!(out.join(f).is_file(), "{f}");
+    }
+    // The curves side by side: a line per run in each of the two panels.
+    let svg = std::fs::read_to_string(out.join("curves.svg")).unwrap();
+    assert!(
+        svg.matches("<polyline").count() >= 2 * runs.len(),
+        "{} lines",
+        svg.matches("<polyline").count()
+    );
+    for run in ["sn15", "sn35", "sn55"] {
+        assert!(
+            !ballast_analysis::plots::text_available() || svg.contains(run),
+            "no legend entry for {run}"
+        );
     }
 }
 

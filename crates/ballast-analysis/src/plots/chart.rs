@@ -6,6 +6,18 @@ use plotters::prelude::*;
 
 use super::pe;
 
+/// Line colours of figures with a line per run or group.
+pub(crate) const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(127, 127, 127),
+];
+
 pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Axis ranges and words of a chart.
@@ -64,4 +76,43 @@ pub(crate) fn chart<'a, DB: DrawingBackend>(
         .map_err(pe)?;
     }
     Ok(c)
+}
+
+/// Draw line `k` of a figure with a line per run or group, in its colour, with a legend entry
+/// `label` when there is text; returns the colour.
+pub(crate) fn labelled_line<'a, DB: DrawingBackend + 'a>(
+    c: &mut Chart<'a, DB>,
+    k: usize,
+    pts: impl IntoIterator<Item = (f64, f64)>,
+    label: String,
+    text: bool,
+) -> Result<RGBColor, String> {
+    let colour = COLOURS[k % COLOURS.len()];
+    let line = c
+        .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+        .map_err(pe)?;
+    if text {
+        line.label(label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+        });
+    }
+    Ok(colour)
+}
+
+/// The legend of the labelled lines (drawn only with text).
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
+    c: &mut Chart<'a, DB>,
+    text: bool,
+    position: SeriesLabelPosition,
+) -> Result<(), String> {
+    if text {
+        c.configure_series_labels()
+            .position(position)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(pe)?;
+    }
+    Ok(())
 }

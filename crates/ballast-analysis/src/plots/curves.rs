@@ -1,13 +1,15 @@
-//! Pictures of curves and distributions: histogram, stress–dilatancy, strength envelope.
+//! Pictures of curves and distributions: histogram, stress–dilatancy, strength envelope, the
+//! curves of several runs.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::chart::{chart, span, Axes};
+use super::chart::{chart, labelled_line, legend, span, Axes};
 use super::{pe, Figure};
 use crate::curves::CurveAnalysis;
 use crate::envelope::StrengthEnvelope;
 use crate::kinematics::HistogramBin;
+use ballast_core::CurvePoint;
 
 /// A histogram (e.g. of particle rotations).
 pub struct HistogramFigure<'a> {
@@ -145,5 +147,71 @@ impl Figure for EnvelopeFigure<'_> {
         c.draw_series(LineSeries::new(line, RED.stroke_width(2)))
             .map_err(pe)?;
         Ok(())
+    }
+}
+
+/// The curves of several runs on common axes: shear stress and vertical strain (+ dilation)
+/// against shear strain, a line per run (the runs of a strength envelope: one specimen at
+/// several normal stresses).
+pub struct CurvesFigure<'a> {
+    /// A label and the curve of each run.
+    pub runs: &'a [(String, Vec<CurvePoint>)],
+}
+
+impl CurvesFigure<'_> {
+    fn panel<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        text: bool,
+        caption: &str,
+        y_label: &str,
+        value: fn(&CurvePoint) -> f64,
+    ) -> Result<(), String> {
+        let all = || self.runs.iter().flat_map(|(_, c)| c.iter());
+        let x1 = all().map(|p| p.shear_strain_percent).fold(0.0, f64::max);
+        let (y0, y1) = all()
+            .map(value)
+            .fold((0.0f64, 0.0f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
+        let mut c = chart(
+            area,
+            text,
+            &Axes {
+                caption,
+                x: span(0.0, x1),
+                y: span(y0, y1),
+                x_label: "shear strain (%)",
+                y_label,
+            },
+        )?;
+        for (k, (label, curve)) in self.runs.iter().enumerate() {
+            let pts = curve.iter().map(|p| (p.shear_strain_percent, value(p)));
+            labelled_line(&mut c, k, pts, label.clone(), text)?;
+        }
+        legend(&mut c, text, SeriesLabelPosition::UpperLeft)?;
+        Ok(())
+    }
+}
+
+impl Figure for CurvesFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 500)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        text: bool,
+    ) -> Result<(), String> {
+        let panels = area.split_evenly((1, 2));
+        self.panel(&panels[0], text, "Shear stress", "τ (kPa)", |p| {
+            p.shear_stress_kpa
+        })?;
+        self.panel(
+            &panels[1],
+            text,
+            "Vertical strain (+ dilation)",
+            "vertical strain (%)",
+            |p| p.vertical_strain_percent,
+        )
     }
 }

@@ -15,7 +15,7 @@ use ballast_core::DataError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use curves::{EnvelopeFigure, HistogramFigure, StressDilatancyFigure};
+pub use curves::{CurvesFigure, EnvelopeFigure, HistogramFigure, StressDilatancyFigure};
 pub use geogrid::GeogridStrainFigure;
 pub use series::SeriesFigure;
 pub use state::{DepthFigure, DisplacementFigure, ForceChainFigure, RoseFigure};

@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::chart::{chart, span, Axes};
+use super::chart::{chart, labelled_line, legend, span, Axes};
 use super::{pe, Figure};
 use crate::series::{SeriesGroup, SeriesRun};
 
@@ -15,17 +15,6 @@ pub struct SeriesFigure<'a> {
     /// Their lines.
     pub groups: &'a [SeriesGroup],
 }
-
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(23, 190, 207),
-    RGBColor(140, 86, 75),
-    RGBColor(127, 127, 127),
-];
 
 impl SeriesFigure<'_> {
     fn panel<DB: DrawingBackend>(
@@ -50,33 +39,17 @@ impl SeriesFigure<'_> {
             },
         )?;
         for (k, g) in self.groups.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
             let pts: Vec<(f64, f64)> = g
                 .runs
                 .iter()
                 .map(|&i| (self.runs[i].vci_percent, value(&self.runs[i])))
                 .collect();
-            let line = c
-                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
-                .map_err(pe)?;
-            if text {
-                line.label(format!("{} {:.0} kPa", g.fouling, g.normal_stress_kpa))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
-            }
+            let label = format!("{} {:.0} kPa", g.fouling, g.normal_stress_kpa);
+            let colour = labelled_line(&mut c, k, pts.clone(), label, text)?;
             c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                 .map_err(pe)?;
         }
-        if text {
-            c.configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.8))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 12))
-                .draw()
-                .map_err(pe)?;
-        }
+        legend(&mut c, text, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 }
