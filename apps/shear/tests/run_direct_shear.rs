@@ -66,7 +66,10 @@ fn run_writes_curve_summary_and_states() {
             assert!(d.join(f).is_file(), "{}", d.join(f).display());
         }
     }
-    assert!(out.join("curve.svg").is_file());
+    // The picture: the τ–ε and εv–ε lines of this run, one per panel.
+    let svg = std::fs::read_to_string(out.join("curve.svg")).unwrap();
+    assert!(svg.matches("<polyline").count() >= 2, "{svg:.200}");
+    assert!(out.join("curve.png").is_file());
     assert!(out.join("specimen.json").is_file());
     // A bad field is named.
     std::fs::write(

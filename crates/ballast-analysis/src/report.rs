@@ -424,7 +424,9 @@ pub fn analyze_envelope(
         &mut written,
     )?;
     picture(
-        &plots::CurvesFigure { runs: &curves },
+        &plots::CurvesFigure {
+            runs: curves.iter().map(|(l, c)| (l.as_str(), &c[..])).collect(),
+        },
         &out.join("curves"),
         opts,
         &mut written,

@@ -150,12 +150,12 @@ impl Figure for EnvelopeFigure<'_> {
     }
 }
 
-/// The curves of several runs on common axes: shear stress and vertical strain (+ dilation)
-/// against shear strain, a line per run (the runs of a strength envelope: one specimen at
-/// several normal stresses).
+/// The curves of one or several runs on common axes: shear stress and vertical strain
+/// (+ dilation) against shear strain, a line per run (a run's `curve.svg`; the runs of a
+/// strength envelope, one specimen at several normal stresses).
 pub struct CurvesFigure<'a> {
     /// A label and the curve of each run.
-    pub runs: &'a [(String, Vec<CurvePoint>)],
+    pub runs: Vec<(&'a str, &'a [CurvePoint])>,
 }
 
 impl CurvesFigure<'_> {
@@ -185,7 +185,7 @@ impl CurvesFigure<'_> {
         )?;
         for (k, (label, curve)) in self.runs.iter().enumerate() {
             let pts = curve.iter().map(|p| (p.shear_strain_percent, value(p)));
-            labelled_line(&mut c, k, pts, label.clone(), text)?;
+            labelled_line(&mut c, k, pts, label.to_string(), text)?;
         }
         legend(&mut c, text, SeriesLabelPosition::UpperLeft)?;
         Ok(())
