@@ -99,6 +99,7 @@ fn material() -> Material {
         friction: FRICTION,
         damping_ratio: 0.0,
         rolling_friction: 0.0,
+        adhesion_j_m2: 0.0,
     }
 }
 

@@ -86,6 +86,11 @@ pub struct RunArgs {
     /// linear law; 0 by default, as in the seeds; overrides fouling.<preset>.rolling_friction).
     #[arg(long, allow_negative_numbers = true)]
     pub fines_rolling_friction: Option<f64>,
+    /// With coal or clay fines: their work of adhesion w, J/m² (the `adhesive` law, DMT pull
+    /// 2π·w·R̄ on every contact of a fine; 0 turns it off; overrides
+    /// fouling.<preset>.adhesion_j_m2).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fines_adhesion: Option<f64>,
     /// With fines: also lower the ballast friction by VCI (seed 001's proposed method, the
     /// fines coating the rock; overrides fouling.coating).
     #[arg(long)]
@@ -147,6 +152,15 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
                 "--fines-rolling-friction needs coal or clay fines (--fouling coal|clay --vci V)",
             )?;
         section.rolling_friction = Some(mu_r);
+    }
+    if let Some(w) = args.fines_adhesion {
+        let section = scene
+            .fouling
+            .as_mut()
+            .filter(|f| f.model == "fines")
+            .and_then(|f| f.overrides_mut())
+            .ok_or("--fines-adhesion needs coal or clay fines (--fouling coal|clay --vci V)")?;
+        section.adhesion_j_m2 = Some(w);
     }
     if args.no_geogrid {
         match scene.geogrid.as_mut().filter(|g| g.enabled) {
@@ -638,6 +652,9 @@ fn shear_loop(
         fines: pr.fouling.as_ref().and_then(|f| f.fines),
         vci_percent: pr.fouling.as_ref().map(|f| f.vci_percent),
         fines_step_ratio: test.fines.as_ref().map(|_| test.fines_step_ratio()),
+        fines_adhesion_j_m2: test.fines.as_ref().map(|f| {
+            test.world.materials[test.world.bodies.material[f.first_body] as usize].adhesion_j_m2
+        }),
         ballast_friction: test.world.materials[0].friction,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,

@@ -110,6 +110,18 @@ fn bad_fouling_fields_are_named() {
             "--fines-rolling-friction",
         ),
         (
+            "cli_adhesion",
+            Box::new(|t| t),
+            vec!["--fouling", "reduced-friction", "--fines-adhesion", "18"],
+            "--fines-adhesion",
+        ),
+        (
+            "cli_adhesion_negative",
+            Box::new(|t| t),
+            vec!["--fines-adhesion", "-3"],
+            "adhesion_j_m2",
+        ),
+        (
             "cli_rolling_negative",
             Box::new(|t| t),
             vec!["--fines-rolling-friction", "-0.2"],

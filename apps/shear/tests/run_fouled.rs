@@ -38,6 +38,12 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         "{stderr}"
     );
     assert_eq!(s["ballast_friction"].as_f64().unwrap(), 0.8, "fines keep μ");
+    assert_eq!(
+        s["fines_adhesion_j_m2"].as_f64(),
+        Some(0.0),
+        "coal fines are not adhesive"
+    );
+    assert!(!stderr.contains("fines adhesive"), "{stderr}");
     // The fines on their own step: the ratio is reported and printed.
     let ratio = s["fines_step_ratio"]
         .as_u64()

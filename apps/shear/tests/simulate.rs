@@ -168,6 +168,39 @@ fn rows_after(path: &Path, step: u64) -> Vec<String> {
 }
 
 #[test]
+fn the_adhesive_sphere_hangs_and_the_plain_one_falls() {
+    // fixtures/scenes/adhesive_ceiling.toml: F_a = 2π·w·r = 0.0314 N against a weight of
+    // 0.0103 N; the hanging overlap (F_a − m·g)/k = 4.2e-7 m (sphere and ceiling in series).
+    let d = tmp("ceiling");
+    let (ok, err) = run(shear()
+        .arg("simulate")
+        .arg(root().join("fixtures/scenes/adhesive_ceiling.toml"))
+        .arg("--out")
+        .arg(&d));
+    assert!(ok, "{err}");
+    let trace = std::fs::read_to_string(d.join("trace.csv")).unwrap();
+    let last = |body: &str| -> f64 {
+        let row = trace
+            .lines()
+            .rev()
+            .find(|l| l.split(',').nth(2) == Some(body))
+            .unwrap()
+            .to_string();
+        row.split(',').nth(5).unwrap().parse().unwrap()
+    };
+    let r = 0.005;
+    let m_g = 2000.0 * 4.0 / 3.0 * std::f64::consts::PI * r * r * r * 9.81;
+    let pull = 2.0 * std::f64::consts::PI * 1.0 * r;
+    let delta = last("0") + r;
+    let expected = (pull - m_g) / 5e4;
+    assert!(
+        (delta - expected).abs() < 1e-3 * expected,
+        "δ = {delta:e}, expected {expected:e}"
+    );
+    assert!(last("1") < -0.01, "the sand sphere fell: z = {}", last("1"));
+}
+
+#[test]
 fn resumed_clump_run_is_bit_identical() {
     let scene = root().join("fixtures/scenes/mixed_box.toml");
     let d = tmp("resume");

@@ -9,8 +9,9 @@
 //!   one-sided faces), normal and point.
 //! - [`laws`]: contact laws, one file each, behind the [`laws::ContactLaw`] trait and the
 //!   [`laws::Law`] registry (PFC3D `linear` and `rrlinear`, the latter with rolling
-//!   resistance); [`laws::PairParameters`] combines two materials (stiffnesses in series, the
-//!   smaller friction, the larger rolling friction).
+//!   resistance, and `adhesive`, rrlinear with a DMT adhesion for cohesive fines);
+//!   [`laws::PairParameters`] combines two materials (stiffnesses in series, the smaller
+//!   friction, the larger rolling friction and work of adhesion).
 //!
 //! Sign convention everywhere: the normal `n` points from body `i` to body `j` (or to the wall);
 //! a law returns the force **on `j`** (the force on `i` is its opposite).

@@ -27,6 +27,10 @@ pub struct Material {
     /// names another.
     #[serde(default)]
     pub rolling_friction: f64,
+    /// Work of adhesion w of the `adhesive` law, J/m² (0 = none): a pair where either side has
+    /// w > 0 pulls with the DMT force 2π·w·R̄ while it touches (cohesive fines such as clay).
+    #[serde(default)]
+    pub adhesion_j_m2: f64,
 }
 
 impl Material {
@@ -45,6 +49,7 @@ impl Material {
             ("friction", self.friction),
             ("damping_ratio", self.damping_ratio),
             ("rolling_friction", self.rolling_friction),
+            ("adhesion_j_m2", self.adhesion_j_m2),
         ];
         for (f, v) in fields {
             if !v.is_finite() {
@@ -72,6 +77,12 @@ impl Material {
                 &format!("must be ≥ 0 (got {})", self.rolling_friction),
             );
         }
+        if self.adhesion_j_m2 < 0.0 {
+            return bad(
+                "adhesion_j_m2",
+                &format!("must be ≥ 0 (got {})", self.adhesion_j_m2),
+            );
+        }
         if !(0.0..1.0).contains(&self.damping_ratio) {
             return bad(
                 "damping_ratio",
@@ -94,6 +105,7 @@ mod tests {
             friction: 0.5,
             damping_ratio: 0.0,
             rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
         }
     }
     #[test]
@@ -107,5 +119,9 @@ mod tests {
         m.rolling_friction = -0.1;
         let e = m.validate().unwrap_err().to_string();
         assert!(e.contains("rolling_friction") && e.contains("glass"), "{e}");
+        m.rolling_friction = 0.0;
+        m.adhesion_j_m2 = -2.0;
+        let e = m.validate().unwrap_err().to_string();
+        assert!(e.contains("adhesion_j_m2") && e.contains("glass"), "{e}");
     }
 }

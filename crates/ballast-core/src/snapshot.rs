@@ -87,7 +87,7 @@ pub struct ContactRecord {
     pub point_m: Vec3,
     /// Unit normal from `i` to `j` (or to the wall).
     pub normal: Vec3,
-    /// Normal force magnitude, N (> 0 compressive).
+    /// Normal force, N (> 0 compressive; < 0 where an adhesive pair pulls).
     pub normal_force_n: f64,
     /// Tangential force on `j`, N.
     pub tangential_force_n: Vec3,

@@ -162,6 +162,7 @@ impl GeogridMaterial {
                 friction: 0.47,
                 damping_ratio: 0.0,
                 rolling_friction: 0.0,
+                adhesion_j_m2: 0.0,
             },
             bond: BondParameters {
                 radius_multiplier: 0.5,

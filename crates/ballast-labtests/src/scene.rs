@@ -83,6 +83,9 @@ pub struct MaterialSection {
     /// Rolling friction μ_r (PFC3D's rolling-resistance linear law; 0 = none).
     #[serde(default)]
     pub rolling_friction: f64,
+    /// Work of adhesion w of the `adhesive` law, J/m² (0 = none).
+    #[serde(default)]
+    pub adhesion_j_m2: f64,
 }
 
 /// `[test]`: the shear stage.
@@ -364,5 +367,6 @@ fn material(name: &str, m: &MaterialSection) -> Material {
         friction: m.friction,
         damping_ratio: m.damping_ratio,
         rolling_friction: m.rolling_friction,
+        adhesion_j_m2: m.adhesion_j_m2,
     }
 }

@@ -76,6 +76,7 @@ fn solver_spheres(sp: &Specimen) -> Vec<(Vec3, f64)> {
             friction: 0.8,
             damping_ratio: 0.0,
             rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
         }],
         bodies: sp.body_defs(),
         time_step: TimeStep::SafetyFactor(0.2),

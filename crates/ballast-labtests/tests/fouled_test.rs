@@ -253,6 +253,43 @@ fn rolling_friction_of_the_fines_reaches_their_contacts_only() {
 }
 
 #[test]
+fn adhesion_of_the_fines_reaches_their_contacts_only() {
+    use ballast_contact::Law;
+    let sc = scene(&|t| {
+        t.replace(
+            "void_ratio = 0.707",
+            "void_ratio = 0.707\nadhesion_j_m2 = 18.0",
+        )
+    });
+    let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let w = &test.world;
+    let f = test.fines.clone().unwrap();
+    let fine = w.bodies.material[f.first_body] as usize;
+    let rock = w.bodies.material[0] as usize;
+    assert_eq!(w.materials[fine].adhesion_j_m2, 18.0);
+    assert_eq!(w.materials[rock].adhesion_j_m2, 0.0);
+    assert_eq!(w.pair_law(fine, fine), Law::Adhesive);
+    assert_eq!(w.pair_law(fine, rock), Law::Adhesive);
+    assert_eq!(w.pair_parameters(rock, fine).adhesion_j_m2, 18.0);
+    assert_eq!(w.pair_law(rock, rock), Law::Linear);
+    // adhesion leaves the stiffnesses, so the time step, as they were
+    let plain = DirectShearTest::new(&scene(&|t| t), &specimen()).unwrap();
+    assert_eq!(plain.world.dt_s, test.world.dt_s);
+    // a negative work of adhesion is refused, naming the field
+    let text = std::fs::read_to_string(scenes_dir().join("direct_shear_fouled.toml"))
+        .unwrap()
+        .replace(
+            "void_ratio = 0.707",
+            "void_ratio = 0.707\nadhesion_j_m2 = -1.0",
+        );
+    let err = DirectShearScene::parse(&text, scenes_dir()).unwrap_err();
+    assert!(
+        err.contains("fouling.coal") && err.contains("adhesion_j_m2"),
+        "{err}"
+    );
+}
+
+#[test]
 fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
     let sc = scene(&|t| {
         t.replace("vci_percent = 40.0", "vci_percent = 5.0")

@@ -163,7 +163,9 @@ pub struct WallEntry {
     pub velocity_m_s: [f64; 3],
 }
 
-/// `[[law]]`: a contact law for one material pair (default: linear everywhere).
+/// `[[law]]`: a contact law for one material pair (default: `adhesive` where either material
+/// has `adhesion_j_m2` > 0, else `rrlinear` where either has `rolling_friction` > 0, else
+/// `linear`).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LawEntry {

@@ -1,5 +1,5 @@
 //! Newton's third law and frame invariance of the contact forces for any pair of clumps in any
-//! orientation (proptest), and the time-step checks.
+//! orientation under the linear, rrlinear and adhesive laws (proptest), and the time-step checks.
 
 mod common;
 use common::*;
@@ -54,10 +54,17 @@ struct Pair {
     qb: Quat,
     xb: Vec3,
     v: [Vec3; 4],
+    /// Work of adhesion, J/m² (0: the linear law; > 0: the adhesive law).
+    adhesion: f64,
+    /// Rolling friction μ_r (> 0: rolling resistance too).
+    rolling: f64,
 }
 
 fn build(p: &Pair, rot: Quat, shift: Vec3) -> World {
-    let mut b = builder(vec![material("rock", 1e6, 5e5, 0.4, 0.1)], 2e-6);
+    let mut rock = material("rock", 1e6, 5e5, 0.4, 0.1);
+    rock.adhesion_j_m2 = p.adhesion;
+    rock.rolling_friction = p.rolling;
+    let mut b = builder(vec![rock], 2e-6);
     let mut add = |t: &Arc<ClumpTemplate>, x: Vec3, q: Quat, v: Vec3, w: Vec3| {
         let mut d = BodyDef::clump(t.clone(), 0, rot * x + shift, rot * q);
         d.velocity_m_s = rot * v;
@@ -121,21 +128,29 @@ fn arb_pair() -> impl Strategy<Value = Pair> {
         arb_vec(1.0).prop_filter("direction", |u| u.norm() > 0.1),
         1e-5..1e-4f64,
         (arb_vec(0.05), arb_vec(5.0), arb_vec(0.05), arb_vec(5.0)),
+        (
+            prop_oneof![Just(0.0), 0.0..50.0f64],
+            prop_oneof![Just(0.0), 0.0..0.5f64],
+        ),
     )
-        .prop_map(|(ta, tb, qa, qb, u, depth, (va, wa, vb, wb))| {
-            let u = u.normalize();
-            let a = world_spheres(&ta, Vec3::zeros(), qa);
-            let b0 = world_spheres(&tb, Vec3::zeros(), qb);
-            let d = place(&a, &b0, u, depth);
-            Pair {
-                ta,
-                tb,
-                qa,
-                qb,
-                xb: u * d,
-                v: [va, wa, vb, wb],
-            }
-        })
+        .prop_map(
+            |(ta, tb, qa, qb, u, depth, (va, wa, vb, wb), (adhesion, rolling))| {
+                let u = u.normalize();
+                let a = world_spheres(&ta, Vec3::zeros(), qa);
+                let b0 = world_spheres(&tb, Vec3::zeros(), qb);
+                let d = place(&a, &b0, u, depth);
+                Pair {
+                    ta,
+                    tb,
+                    qa,
+                    qb,
+                    xb: u * d,
+                    v: [va, wa, vb, wb],
+                    adhesion,
+                    rolling,
+                }
+            },
+        )
 }
 
 proptest! {

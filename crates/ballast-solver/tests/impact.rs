@@ -33,20 +33,9 @@ fn run(world: &mut World, relative: bool) -> Impact {
         }
     };
     let v_before = rel(world);
-    let (mut start, mut end) = (None, None);
-    for _ in 0..200_000 {
-        world.step().unwrap();
-        let touching = !world.snapshot_contacts().is_empty();
-        if touching && start.is_none() {
-            start = Some(world.time_s);
-        }
-        if !touching && start.is_some() {
-            end = Some(world.time_s);
-            break;
-        }
-    }
+    let duration_s = contact_duration_s(world, 200_000);
     Impact {
-        duration_s: end.unwrap() - start.unwrap(),
+        duration_s,
         v_before,
         v_after: rel(world),
         w_after: world.bodies.omega[0],

@@ -24,6 +24,7 @@ fn materials(fine_zeta: f64, fine_friction: f64) -> Vec<Material> {
             friction: 0.5,
             damping_ratio: 0.0,
             rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
         },
         // About as soft against the rock as coal fines against ballast (1e4 times softer).
         Material {
@@ -34,6 +35,7 @@ fn materials(fine_zeta: f64, fine_friction: f64) -> Vec<Material> {
             friction: fine_friction,
             damping_ratio: fine_zeta,
             rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
         },
     ]
 }

@@ -49,6 +49,7 @@ fn scene() -> WorldBuilder {
         friction: 0.5,
         damping_ratio: 0.2,
         rolling_friction: 0.0,
+        adhesion_j_m2: 0.0,
     });
     let steel = b.material(Material {
         name: "steel".into(),
@@ -58,6 +59,7 @@ fn scene() -> WorldBuilder {
         friction: 0.3,
         damping_ratio: 0.0,
         rolling_friction: 0.0,
+        adhesion_j_m2: 0.0,
     });
     let t = template();
     let pitch = 9.5e-3;

@@ -4,6 +4,8 @@
 
 use ballast_labtests::scene::FoulingSection;
 use ballast_labtests::{DirectShearScene, SceneFines, Specimen};
+use std::f64::consts::PI;
+
 use serde::{Deserialize, Serialize};
 
 /// Names `--fouling` takes.
@@ -130,6 +132,18 @@ pub fn place(
                 p.ballast_void_ratio,
                 t0.elapsed().as_secs_f64()
             );
+            let (w, r) = (f.setup.material.adhesion_j_m2, f.setup.options.radius_m);
+            if w > 0.0 {
+                // DMT pull 2π·w·R̄: R̄ ≈ r on a ballast sphere (20 mm ≫ r), r/2 between fines
+                let weight = f.setup.material.density_kg_m3 * 4.0 / 3.0 * PI * r.powi(3) * 9.81;
+                eprintln!(
+                    "fines adhesive: w = {w} J/m² (the adhesive law), pull-off 2π·w·R̄ = {:.2e} N \
+                     on the ballast, {:.2e} N between two fines ({:.0} times a fine's weight)",
+                    2.0 * PI * w * r,
+                    PI * w * r,
+                    2.0 * PI * w * r / weight
+                );
+            }
             FoulingReport {
                 model: model.name(),
                 fines: Some(p.count),

@@ -88,6 +88,9 @@ pub struct Summary {
     /// Test steps per step of the fines (multi-rate stepping; 1: every step), with fines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fines_step_ratio: Option<u32>,
+    /// Work of adhesion of the fines, J/m² (the `adhesive` law; 0 for none), with fines.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines_adhesion_j_m2: Option<f64>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
     /// Geogrid bonds broken during the test.

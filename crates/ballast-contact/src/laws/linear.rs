@@ -112,6 +112,7 @@ mod tests {
             friction: mu,
             damping_ratio: zeta,
             rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
         }
     }
     fn kin(v: Vec3) -> ContactKinematics {

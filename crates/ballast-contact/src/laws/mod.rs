@@ -5,6 +5,7 @@
 use ballast_core::{Material, Vec3};
 use serde::{Deserialize, Serialize};
 
+pub mod adhesive;
 pub mod linear;
 pub mod rrlinear;
 
@@ -43,11 +44,14 @@ pub struct PairParameters {
     /// Rolling friction μ_r = max(μ_r1, μ_r2): a grain that resists rolling does so on
     /// whatever it rolls on (read by the `rrlinear` law only).
     pub rolling_friction: f64,
+    /// Work of adhesion w = max(w1, w2), J/m²: the adhesive side (a clay grain) sticks to
+    /// whatever it touches (read by the `adhesive` law only).
+    pub adhesion_j_m2: f64,
 }
 
 impl PairParameters {
     /// Combine two materials: stiffnesses in series, the smaller friction, the larger damping
-    /// ratio and rolling friction.
+    /// ratio, rolling friction and work of adhesion.
     pub fn combine(a: &Material, b: &Material) -> Self {
         let series = |x: f64, y: f64| if x + y > 0.0 { x * y / (x + y) } else { 0.0 };
         Self {
@@ -56,6 +60,7 @@ impl PairParameters {
             friction: a.friction.min(b.friction),
             damping_ratio: a.damping_ratio.max(b.damping_ratio),
             rolling_friction: a.rolling_friction.max(b.rolling_friction),
+            adhesion_j_m2: a.adhesion_j_m2.max(b.adhesion_j_m2),
         }
     }
 }
@@ -137,13 +142,17 @@ macro_rules! registry {
 registry! {
     Linear => linear::LinearLaw, "linear";
     RollingLinear => rrlinear::RollingLinearLaw, "rrlinear";
+    Adhesive => adhesive::AdhesiveLaw, "adhesive";
 }
 
 impl Law {
-    /// The law a material pair gets when the scene names none: `rrlinear` where either
-    /// material resists rolling, else `linear`.
+    /// The law a material pair gets when the scene names none: `adhesive` where either
+    /// material is adhesive (with rolling resistance where one resists rolling), else
+    /// `rrlinear` where either material resists rolling, else `linear`.
     pub fn default_for(pair: &PairParameters) -> Self {
-        if pair.rolling_friction > 0.0 {
+        if pair.adhesion_j_m2 > 0.0 {
+            Law::Adhesive
+        } else if pair.rolling_friction > 0.0 {
             Law::RollingLinear
         } else {
             Law::Linear

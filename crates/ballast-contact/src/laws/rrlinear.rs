@@ -88,6 +88,7 @@ mod tests {
             friction: 0.5,
             damping_ratio: 0.0,
             rolling_friction: mu_r,
+            adhesion_j_m2: 0.0,
         }
     }
     fn kin(normal: Vec3, omega: Vec3) -> ContactKinematics {

@@ -27,6 +27,9 @@ pub struct FinesMaterialSection {
     /// Rolling friction μ_r (PFC3D's rolling-resistance linear law on every contact of a
     /// fine; none by default, as in the seeds).
     pub rolling_friction: Option<f64>,
+    /// Work of adhesion w, J/m² (the `adhesive` law on every contact of a fine: the DMT pull
+    /// 2π·w·R̄; none by default, as in the seeds' DEM).
+    pub adhesion_j_m2: Option<f64>,
     /// Void ratio e_f of the fouling material in the VCI.
     pub void_ratio: Option<f64>,
 }
@@ -220,6 +223,10 @@ impl FoulingSection {
             .overrides()
             .and_then(|o| o.rolling_friction)
             .unwrap_or(0.0);
+        let adhesion = self
+            .overrides()
+            .and_then(|o| o.adhesion_j_m2)
+            .unwrap_or(0.0);
         let material = Material {
             name: format!("fines-{name}"),
             density_kg_m3: preset.particle_density_kg_m3,
@@ -228,6 +235,7 @@ impl FoulingSection {
             friction: c.friction,
             damping_ratio: damping,
             rolling_friction: rolling,
+            adhesion_j_m2: adhesion,
         };
         let f = self.placement_radius_factor;
         if !(f.is_finite() && f > 0.0 && f <= 1.0) {

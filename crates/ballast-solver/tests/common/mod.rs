@@ -17,6 +17,7 @@ pub fn material(name: &str, kn: f64, ks: f64, mu: f64, zeta: f64) -> Material {
         friction: mu,
         damping_ratio: zeta,
         rolling_friction: 0.0,
+        adhesion_j_m2: 0.0,
     }
 }
 
@@ -150,4 +151,22 @@ pub fn momenta(w: &World) -> (Vec3, Vec3, f64) {
         l += b.pos[k].cross(&mv) + spin;
     }
     (p, l, scale)
+}
+
+/// Step until the first contact opens again; how long it lasted, s (start and end each
+/// resolved to one step).
+pub fn contact_duration_s(world: &mut World, max_steps: usize) -> f64 {
+    let (mut start, mut end) = (None, None);
+    for _ in 0..max_steps {
+        world.step().unwrap();
+        let touching = !world.snapshot_contacts().is_empty();
+        if touching && start.is_none() {
+            start = Some(world.time_s);
+        }
+        if !touching && start.is_some() {
+            end = Some(world.time_s);
+            break;
+        }
+    }
+    end.expect("the contact did not end") - start.expect("no contact")
 }
