@@ -96,8 +96,8 @@ fn apply_model(
 /// What `summary.json` says about the fouling.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct FoulingReport {
-    /// `fines-coal`, `fines-clay` (`-coated` with the friction lowered too) or
-    /// `reduced-friction`.
+    /// `fines-coal`, `fines-clay` (`-coated` with the friction lowered too, `-adhesive` with
+    /// adhesive fines) or `reduced-friction`.
     pub model: String,
     /// Fines placed (none with reduced friction).
     pub fines: Option<usize>,
@@ -145,7 +145,12 @@ pub fn place(
                 );
             }
             FoulingReport {
-                model: model.name(),
+                // adhesive fines are another model of the same material: series tell them apart
+                model: if w > 0.0 {
+                    format!("{}-adhesive", model.name())
+                } else {
+                    model.name()
+                },
                 fines: Some(p.count),
                 vci_percent: p.vci_percent_reached,
                 ballast_friction: friction,
