@@ -23,6 +23,7 @@ use std::time::Instant;
 use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
+use ballast_labtests::scene::FinesMaterialSection;
 use ballast_labtests::{
     prepare, DirectShearSaved, DirectShearScene, DirectShearTest, SceneFines, Shape, Specimen,
 };
@@ -103,6 +104,20 @@ pub struct RunArgs {
     pub recording: Recording,
 }
 
+/// The `[fouling.<preset>]` table a fines option `flag` overrides; an error naming the flag
+/// when the scene has no coal or clay fines.
+fn fines_section<'a>(
+    scene: &'a mut DirectShearScene,
+    flag: &str,
+) -> Result<&'a mut FinesMaterialSection, String> {
+    scene
+        .fouling
+        .as_mut()
+        .filter(|f| f.model == "fines")
+        .and_then(|f| f.overrides_mut())
+        .ok_or_else(|| format!("{flag} needs coal or clay fines (--fouling coal|clay --vci V)"))
+}
+
 /// The scene with the command-line overrides.
 fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     let mut scene = match &args.scene {
@@ -143,24 +158,10 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
         }
     }
     if let Some(mu_r) = args.fines_rolling_friction {
-        let section = scene
-            .fouling
-            .as_mut()
-            .filter(|f| f.model == "fines")
-            .and_then(|f| f.overrides_mut())
-            .ok_or(
-                "--fines-rolling-friction needs coal or clay fines (--fouling coal|clay --vci V)",
-            )?;
-        section.rolling_friction = Some(mu_r);
+        fines_section(&mut scene, "--fines-rolling-friction")?.rolling_friction = Some(mu_r);
     }
     if let Some(w) = args.fines_adhesion {
-        let section = scene
-            .fouling
-            .as_mut()
-            .filter(|f| f.model == "fines")
-            .and_then(|f| f.overrides_mut())
-            .ok_or("--fines-adhesion needs coal or clay fines (--fouling coal|clay --vci V)")?;
-        section.adhesion_j_m2 = Some(w);
+        fines_section(&mut scene, "--fines-adhesion")?.adhesion_j_m2 = Some(w);
     }
     if args.no_geogrid {
         match scene.geogrid.as_mut().filter(|g| g.enabled) {

@@ -98,6 +98,11 @@ fn bad_scenes_name_the_field() {
             &["rolling_friction", "glass"],
         ),
         (
+            "adhesion",
+            BASE.replace("friction = 0.5", "friction = 0.5\nadhesion_j_m2 = -1.0"),
+            &["adhesion_j_m2", "glass"],
+        ),
+        (
             "dt",
             BASE.replace("safety_factor = 0.2", "time_step_s = 1.0"),
             &["critical time step", "1e0"],

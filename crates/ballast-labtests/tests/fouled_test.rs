@@ -221,20 +221,23 @@ fn reduced_friction_sets_the_table_value_in_the_world() {
     }
 }
 
+/// The small fouled scene with `line` added to `[fouling.coal]`, its test on the resting
+/// specimen, and the material indices of a fine and of the rock.
+fn coal_fines_with(line: &str) -> (DirectShearTest, usize, usize) {
+    let sc = scene(&|t| t.replace("void_ratio = 0.707", &format!("void_ratio = 0.707\n{line}")));
+    let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let f = test.fines.clone().unwrap();
+    let fine = test.world.bodies.material[f.first_body] as usize;
+    let rock = test.world.bodies.material[0] as usize;
+    (test, fine, rock)
+}
+
 #[test]
 fn rolling_friction_of_the_fines_reaches_their_contacts_only() {
     use ballast_contact::Law;
-    let sc = scene(&|t| {
-        t.replace(
-            "void_ratio = 0.707",
-            "void_ratio = 0.707\nrolling_friction = 0.3",
-        )
-    });
-    let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let (test, fine, rock) = coal_fines_with("rolling_friction = 0.3");
     let w = &test.world;
     let f = test.fines.clone().unwrap();
-    let fine = w.bodies.material[f.first_body] as usize;
-    let rock = w.bodies.material[0] as usize;
     assert_eq!(w.materials[fine].rolling_friction, 0.3);
     assert_eq!(w.materials[rock].rolling_friction, 0.0);
     assert_eq!(w.pair_law(fine, fine), Law::RollingLinear);
@@ -255,17 +258,8 @@ fn rolling_friction_of_the_fines_reaches_their_contacts_only() {
 #[test]
 fn adhesion_of_the_fines_reaches_their_contacts_only() {
     use ballast_contact::Law;
-    let sc = scene(&|t| {
-        t.replace(
-            "void_ratio = 0.707",
-            "void_ratio = 0.707\nadhesion_j_m2 = 18.0",
-        )
-    });
-    let test = DirectShearTest::new(&sc, &specimen()).unwrap();
+    let (test, fine, rock) = coal_fines_with("adhesion_j_m2 = 18.0");
     let w = &test.world;
-    let f = test.fines.clone().unwrap();
-    let fine = w.bodies.material[f.first_body] as usize;
-    let rock = w.bodies.material[0] as usize;
     assert_eq!(w.materials[fine].adhesion_j_m2, 18.0);
     assert_eq!(w.materials[rock].adhesion_j_m2, 0.0);
     assert_eq!(w.pair_law(fine, fine), Law::Adhesive);
