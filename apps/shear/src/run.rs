@@ -87,6 +87,10 @@ pub struct RunArgs {
     /// linear law; 0 by default, as in the seeds; overrides fouling.<preset>.rolling_friction).
     #[arg(long, allow_negative_numbers = true)]
     pub fines_rolling_friction: Option<f64>,
+    /// With coal or clay fines: their friction coefficient μ (against each other and, as
+    /// min(μ_fines, μ_ballast), against the rock; overrides fouling.<preset>.friction).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fines_friction: Option<f64>,
     /// With coal or clay fines: their work of adhesion w, J/m² (the `adhesive` law, DMT pull
     /// 2π·w·R̄ on every contact of a fine; 0 turns it off; overrides
     /// fouling.<preset>.adhesion_j_m2).
@@ -156,6 +160,9 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
             Some(f) if f.model == "fines" => f.step_ratio = r,
             _ => return Err("--fines-step-ratio needs fines (--fouling coal|clay --vci V)".into()),
         }
+    }
+    if let Some(mu) = args.fines_friction {
+        fines_section(&mut scene, "--fines-friction")?.friction = Some(mu);
     }
     if let Some(mu_r) = args.fines_rolling_friction {
         fines_section(&mut scene, "--fines-rolling-friction")?.rolling_friction = Some(mu_r);
@@ -629,6 +636,10 @@ fn shear_loop(
     }
     let (tp, ep, ratio, dil) = peak(curve);
     let (clumps, spheres) = specimen.counts();
+    let fines_material = test
+        .fines
+        .as_ref()
+        .map(|f| &test.world.materials[test.world.bodies.material[f.first_body] as usize]);
     let summary = Summary {
         peak_shear_stress_kpa: tp,
         shear_strain_at_peak_percent: ep,
@@ -653,9 +664,8 @@ fn shear_loop(
         fines: pr.fouling.as_ref().and_then(|f| f.fines),
         vci_percent: pr.fouling.as_ref().map(|f| f.vci_percent),
         fines_step_ratio: test.fines.as_ref().map(|_| test.fines_step_ratio()),
-        fines_adhesion_j_m2: test.fines.as_ref().map(|f| {
-            test.world.materials[test.world.bodies.material[f.first_body] as usize].adhesion_j_m2
-        }),
+        fines_adhesion_j_m2: fines_material.map(|m| m.adhesion_j_m2),
+        fines_friction: fines_material.map(|m| m.friction),
         ballast_friction: test.world.materials[0].friction,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,

@@ -116,6 +116,18 @@ fn bad_fouling_fields_are_named() {
             "--fines-adhesion",
         ),
         (
+            "cli_friction",
+            Box::new(|t| t),
+            vec!["--fouling", "reduced-friction", "--fines-friction", "0.6"],
+            "--fines-friction",
+        ),
+        (
+            "cli_friction_negative",
+            Box::new(|t| t),
+            vec!["--fines-friction", "-0.6"],
+            "fouling.coal.friction",
+        ),
+        (
             "cli_adhesion_negative",
             Box::new(|t| t),
             vec!["--fines-adhesion", "-3"],

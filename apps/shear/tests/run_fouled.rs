@@ -15,6 +15,9 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         "coal",
         "--vci",
         "20",
+        // Not the preset's 0.2: the flag must reach the fines' material.
+        "--fines-friction",
+        "0.35",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -44,6 +47,7 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         "coal fines are not adhesive"
     );
     assert!(!stderr.contains("fines adhesive"), "{stderr}");
+    assert_eq!(s["fines_friction"].as_f64(), Some(0.35), "--fines-friction");
     // The fines on their own step: the ratio is reported and printed.
     let ratio = s["fines_step_ratio"]
         .as_u64()

@@ -91,6 +91,10 @@ pub struct Summary {
     /// Work of adhesion of the fines, J/m² (the `adhesive` law; 0 for none), with fines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fines_adhesion_j_m2: Option<f64>,
+    /// Friction coefficient of the fines' material (a fine against the rock gets
+    /// min(μ_fines, μ_ballast)), with fines.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines_friction: Option<f64>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
     /// Geogrid bonds broken during the test.
