@@ -487,7 +487,12 @@ pub fn pair_kn(world: &World) -> f64 {
     world.pair_parameters(0, 1).kn_n_m
 }
 
-/// Number of contacts on the plate.
+/// Contacts on the plate for the servo's gain bound G = α·A/(k_n·N_c·Δt): each counted by its
+/// normal stiffness as a share of the ballast's, [`pair_kn`], and rounded up, so that
+/// k_n·N_c is the stiffness on the plate (PFC's Σk_n). Soft fines touching the plate (adhesive
+/// clay sticks to it) then lower the gain by their stiffness, not by their number.
 pub fn plate_contacts(world: &World, idx: &ShearBoxWalls) -> usize {
-    world.wall_contact_count(idx.plate)
+    world
+        .wall_contacts_by_stiffness(idx.plate, pair_kn(world))
+        .ceil() as usize
 }

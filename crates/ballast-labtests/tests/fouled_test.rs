@@ -439,3 +439,43 @@ fn fines_beside_a_geogrid_take_their_own_step() {
     assert_eq!(test.world.broken_bonds(), 0);
     assert_eq!(test.world.bond_set().len(), bonds);
 }
+
+#[test]
+fn soft_fines_on_the_plate_barely_slow_its_servo() {
+    use ballast_labtests::prepare::{pair_kn, plate_contacts};
+    // Fines pressed against the plate (as adhesive clay sticks to it) must lower the servo's
+    // gain bound α·A/(k_n·N_c·Δt) by their stiffness, not by their number: counted by
+    // stiffness, the soft coal fines (k_n 1.27e4 against the ballast's 3.4e7 N/m on the plate)
+    // add less than one contact between them.
+    let (mut test, fine, _) = coal_fines_with("");
+    let f = test.fines.clone().unwrap();
+    let plate_z = test.walls.plate_z_m(&test.world);
+    let r = test.world.spheres.radius[test.world.bodies.spheres[f.first_body].0 as usize];
+    let on_plate = 8;
+    for k in 0..on_plate {
+        let b = f.first_body + k;
+        test.world.bodies.pos[b] =
+            ballast_core::Vec3::new(0.01 + 0.01 * k as f64, 0.05, plate_z - r + 1e-6);
+    }
+    test.world.invalidate_contact_lists();
+    test.world.step().unwrap();
+    let w = &test.world;
+    let plate = test.walls.plate;
+    let fines_on_plate = w
+        .snapshot_contacts()
+        .iter()
+        .filter(|c| c.wall == Some(plate) && w.bodies.material[c.i] as usize == fine)
+        .count();
+    assert!(
+        fines_on_plate >= on_plate,
+        "{fines_on_plate} fines on the plate"
+    );
+    let raw = w.wall_contact_count(plate);
+    let ballast_on_plate = raw - fines_on_plate;
+    assert_eq!(
+        plate_contacts(w, &test.walls),
+        ballast_on_plate + 1,
+        "the plate's contacts counted by stiffness (k_n {} N/m for one)",
+        pair_kn(w)
+    );
+}

@@ -333,6 +333,30 @@ impl World {
             .count()
     }
 
+    /// Spheres touching wall `wall` at the last step, each counted by its pair's normal
+    /// stiffness as a share of `reference_kn_n_m`: a contact of that stiffness counts 1 (exactly,
+    /// so a world of one stiffness gets [`Self::wall_contact_count`]), a softer one less. The
+    /// plate servo's gain bound needs the stiffness on the plate, Σk_n, not the count: soft
+    /// fines on a plate would otherwise slow it as much as ballast does.
+    pub fn wall_contacts_by_stiffness(&self, wall: usize, reference_kn_n_m: f64) -> f64 {
+        let c = &self.contacts;
+        let wall_material = self.walls[wall].material as usize;
+        let (mut same, mut shares) = (0usize, 0.0);
+        for (&(sphere, w), o) in c.wall_pairs.iter().zip(&c.wall_out) {
+            if !o.active || w as usize != wall {
+                continue;
+            }
+            let m = self.spheres.material[sphere as usize] as usize;
+            let kn = self.pair_parameters(m, wall_material).kn_n_m;
+            if kn == reference_kn_n_m {
+                same += 1;
+            } else {
+                shares += kn / reference_kn_n_m;
+            }
+        }
+        same as f64 + shares
+    }
+
     /// Number of candidate sphere pairs in the neighbour list.
     pub fn candidate_pairs(&self) -> usize {
         self.contacts.pairs.len()
