@@ -46,6 +46,10 @@ pub struct AnalyzeArgs {
     /// Shear-strain window of the dilation-rate slope, % strain.
     #[arg(long, default_value_t = 1.0)]
     pub slope_window_percent: f64,
+    /// Residual shear stress = the mean τ over this last fraction of the shear-strain range
+    /// (0–1; 0.5: the second half of the test, a strength less noisy than the peak).
+    #[arg(long, default_value_t = 0.1)]
+    pub residual_fraction: f64,
     /// Force-chain pictures show only contacts above the mean force.
     #[arg(long)]
     pub strong_chains_only: bool,
@@ -68,6 +72,17 @@ fn check(name: &str, v: f64) -> Result<f64, String> {
     }
 }
 
+/// `--residual-fraction`: a share of the test, in (0, 1].
+fn residual_fraction(v: f64) -> Result<f64, String> {
+    let f = check("residual-fraction", v)?;
+    if f > 1.0 {
+        return Err(format!(
+            "--residual-fraction must be at most 1, the whole test (got {v})"
+        ));
+    }
+    Ok(f)
+}
+
 /// Run `shear analyze`.
 pub fn run(args: AnalyzeArgs) -> Result<(), String> {
     let mut opts = AnalyzeOptions {
@@ -85,6 +100,7 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
     opts.micromechanics.polar_bin_deg = check("polar-bin-deg", args.polar_bin_deg)?;
     opts.micromechanics.depth_bin_m = check("depth-bin-mm", args.depth_bin_mm)? * 1e-3;
     opts.curve.slope_window_percent = check("slope-window-percent", args.slope_window_percent)?;
+    opts.curve.residual_fraction = residual_fraction(args.residual_fraction)?;
     let written = if args.inputs[0].as_os_str() == "envelope" && !args.inputs[0].exists() {
         let runs = &args.inputs[1..];
         if runs.is_empty() {
@@ -130,4 +146,19 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
     };
     println!("wrote {} files to {}", written.len(), args.out.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::residual_fraction;
+
+    #[test]
+    fn the_residual_fraction_is_a_share_of_the_test() {
+        assert_eq!(residual_fraction(0.5), Ok(0.5));
+        assert_eq!(residual_fraction(1.0), Ok(1.0));
+        for bad in [0.0, -0.1, 1.5, f64::NAN] {
+            let e = residual_fraction(bad).unwrap_err();
+            assert!(e.contains("--residual-fraction"), "{e}");
+        }
+    }
 }

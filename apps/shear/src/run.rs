@@ -91,6 +91,10 @@ pub struct RunArgs {
     /// min(μ_fines, μ_ballast), against the rock; overrides fouling.<preset>.friction).
     #[arg(long, allow_negative_numbers = true)]
     pub fines_friction: Option<f64>,
+    /// With coal or clay fines: their normal and shear stiffness kn = ks, N/m (the pair with
+    /// the rock in series; overrides fouling.<preset>.kn_n_m and ks_n_m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub fines_stiffness: Option<f64>,
     /// With coal or clay fines: their work of adhesion w, J/m² (the `adhesive` law, DMT pull
     /// 2π·w·R̄ on every contact of a fine; 0 turns it off; overrides
     /// fouling.<preset>.adhesion_j_m2).
@@ -163,6 +167,11 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if let Some(mu) = args.fines_friction {
         fines_section(&mut scene, "--fines-friction")?.friction = Some(mu);
+    }
+    if let Some(k) = args.fines_stiffness {
+        let fines = fines_section(&mut scene, "--fines-stiffness")?;
+        fines.kn_n_m = Some(k);
+        fines.ks_n_m = Some(k);
     }
     if let Some(mu_r) = args.fines_rolling_friction {
         fines_section(&mut scene, "--fines-rolling-friction")?.rolling_friction = Some(mu_r);
@@ -666,6 +675,7 @@ fn shear_loop(
         fines_step_ratio: test.fines.as_ref().map(|_| test.fines_step_ratio()),
         fines_adhesion_j_m2: fines_material.map(|m| m.adhesion_j_m2),
         fines_friction: fines_material.map(|m| m.friction),
+        fines_kn_n_m: fines_material.map(|m| m.kn_n_m),
         ballast_friction: test.world.materials[0].friction,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,

@@ -63,7 +63,7 @@ fn bad_fouling_fields_are_named() {
         ),
         (
             "clay_kn",
-            Box::new(|t| t.replace("[fouling.clay]\nkn_n_m = 1.27e4\n", "[fouling.clay]\n")),
+            Box::new(|t| t.replace("[fouling.clay]\nkn_n_m = 5.08e3\n", "[fouling.clay]\n")),
             vec!["--fouling", "clay"],
             "fouling.clay.kn_n_m",
         ),
@@ -120,6 +120,18 @@ fn bad_fouling_fields_are_named() {
             Box::new(|t| t),
             vec!["--fouling", "reduced-friction", "--fines-friction", "0.6"],
             "--fines-friction",
+        ),
+        (
+            "cli_stiffness",
+            Box::new(|t| t),
+            vec!["--fouling", "reduced-friction", "--fines-stiffness", "1e4"],
+            "--fines-stiffness",
+        ),
+        (
+            "cli_stiffness_negative",
+            Box::new(|t| t),
+            vec!["--fines-stiffness", "-1e4"],
+            "fouling.coal.kn_n_m",
         ),
         (
             "cli_friction_negative",

@@ -18,6 +18,9 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
         // Not the preset's 0.2: the flag must reach the fines' material.
         "--fines-friction",
         "0.35",
+        // Nor the preset's 1.27e4 N/m.
+        "--fines-stiffness",
+        "1.0e4",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -48,6 +51,7 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
     );
     assert!(!stderr.contains("fines adhesive"), "{stderr}");
     assert_eq!(s["fines_friction"].as_f64(), Some(0.35), "--fines-friction");
+    assert_eq!(s["fines_kn_n_m"].as_f64(), Some(1.0e4), "--fines-stiffness");
     // The fines on their own step: the ratio is reported and printed.
     let ratio = s["fines_step_ratio"]
         .as_u64()

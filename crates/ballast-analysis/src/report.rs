@@ -363,6 +363,7 @@ pub fn analyze_envelope(
 ) -> Result<(StrengthEnvelope, Vec<PathBuf>), DataError> {
     let sigma_c = sigma_c_pa.unwrap_or(DEFAULT_SIGMA_C_PA);
     let mut points = Vec::new();
+    let mut residuals_kpa = Vec::new();
     let mut curves = Vec::new();
     for run in runs {
         let path = if run.is_dir() {
@@ -385,6 +386,7 @@ pub fn analyze_envelope(
             normal_stress_pa: a.normal_stress_at_peak_kpa * 1e3,
             peak_shear_stress_pa: a.peak_shear_stress_kpa * 1e3,
         });
+        residuals_kpa.push(a.residual_shear_stress_kpa);
         let label = format!(
             "{} ({:.0} kPa)",
             points.last().map_or("", |p| p.run.as_str()),
@@ -403,16 +405,17 @@ pub fn analyze_envelope(
     write_json(&out.join("envelope.json"), &env, &mut written)?;
     write_csv(
         &out.join("envelope.csv"),
-        "run,normal_stress_kpa,peak_shear_stress_kpa,normalised_normal_stress,normalised_peak_shear_stress,fitted_peak_shear_stress_kpa",
-        env.points.iter().map(|p| {
+        "run,normal_stress_kpa,peak_shear_stress_kpa,normalised_normal_stress,normalised_peak_shear_stress,fitted_peak_shear_stress_kpa,residual_shear_stress_kpa",
+        env.points.iter().zip(&residuals_kpa).map(|(p, residual_kpa)| {
             format!(
-                "{},{:.6},{:.6},{:.6e},{:.6e},{:.6}",
+                "{},{:.6},{:.6},{:.6e},{:.6e},{:.6},{:.6}",
                 p.run,
                 p.normal_stress_pa * 1e-3,
                 p.peak_shear_stress_pa * 1e-3,
                 p.normal_stress_pa / sigma_c,
                 p.peak_shear_stress_pa / sigma_c,
-                env.peak_shear_stress_pa(p.normal_stress_pa) * 1e-3
+                env.peak_shear_stress_pa(p.normal_stress_pa) * 1e-3,
+                residual_kpa
             )
         }),
         &mut written,

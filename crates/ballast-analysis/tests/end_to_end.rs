@@ -210,7 +210,9 @@ fn envelope_over_runs() {
         runs.push(r);
     }
     let out = base.join("out");
-    let (env, _) = analyze_envelope(&runs, &out, None, &AnalyzeOptions::default()).unwrap();
+    let mut opts = AnalyzeOptions::default();
+    opts.curve.residual_fraction = 0.5;
+    let (env, _) = analyze_envelope(&runs, &out, None, &opts).unwrap();
     assert!(
         (env.a / a - 1.0).abs() < 1e-6 && (env.b - b).abs() < 1e-6,
         "{env:?}"
@@ -224,6 +226,29 @@ fn envelope_over_runs() {
         "curves.png",
     ] {
         assert!(out.join(f).is_file(), "{f}");
+    }
+    // The residual column: the mean τ over the second half of the strain range (0–10 %),
+    // the curve's points 50..=100, for each run in the order given.
+    let csv = std::fs::read_to_string(out.join("envelope.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .ends_with(",residual_shear_stress_kpa"));
+    for (line, s) in lines.zip([15.0f64, 35.0, 55.0]) {
+        let peak_kpa = sc * a * (s * 1e3 / sc).powf(b) * 1e-3;
+        let tau = |k: u32| {
+            let e = 0.1 * k as f64;
+            peak_kpa * (e / 8.0) * (2.0 - e / 8.0)
+        };
+        let expected = (50..=100).map(tau).sum::<f64>() / 51.0;
+        let got: f64 = line.rsplit(',').next().unwrap().parse().unwrap();
+        assert!(
+            (got - expected).abs() < 1e-5,
+            "{line}: {got} against {expected}"
+        );
+        // below the peak, above the end: neither the peak nor the last point
+        assert!(got < peak_kpa && got > tau(100), "{line}");
     }
     // The curves side by side: a line per run in each of the two panels.
     let svg = std::fs::read_to_string(out.join("curves.svg")).unwrap();

@@ -299,7 +299,7 @@ fn light_clay_fines_settle_density_scaled_and_keep_their_mass() {
     let z0 = z(&test);
     let settled = test.settle_fines(0.05).unwrap().unwrap();
     let (steps, settle_dt, mass_scale) = (settled.steps, settled.step_s, settled.mass_scale);
-    // A clay grain (0.6 mm, 2700 kg/m³) on kn 1.27e4 N/m has its own step under 10 test
+    // A clay grain (0.6 mm, 2700 kg/m³) on kn 5.08e3 N/m has its own step under 10 test
     // steps: it is made heavier so that the settling step is 10 test steps (to round-off).
     assert!(mass_scale > 1.0, "{mass_scale}");
     assert!(

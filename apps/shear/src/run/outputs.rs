@@ -95,6 +95,10 @@ pub struct Summary {
     /// min(μ_fines, μ_ballast)), with fines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fines_friction: Option<f64>,
+    /// Normal stiffness of the fines' material, N/m (kn = ks unless the scene says otherwise),
+    /// with fines.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines_kn_n_m: Option<f64>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
     /// Geogrid bonds broken during the test.
