@@ -341,20 +341,16 @@ impl World {
     pub fn wall_contacts_by_stiffness(&self, wall: usize, reference_kn_n_m: f64) -> f64 {
         let c = &self.contacts;
         let wall_material = self.walls[wall].material as usize;
-        let (mut same, mut shares) = (0usize, 0.0);
-        for (&(sphere, w), o) in c.wall_pairs.iter().zip(&c.wall_out) {
-            if !o.active || w as usize != wall {
-                continue;
-            }
-            let m = self.spheres.material[sphere as usize] as usize;
-            let kn = self.pair_parameters(m, wall_material).kn_n_m;
-            if kn == reference_kn_n_m {
-                same += 1;
-            } else {
-                shares += kn / reference_kn_n_m;
-            }
-        }
-        same as f64 + shares
+        // k/k is exactly 1 in floating point, and sums of ones are exact: one stiffness, the count
+        c.wall_pairs
+            .iter()
+            .zip(&c.wall_out)
+            .filter(|(&(_, w), o)| o.active && w as usize == wall)
+            .map(|(&(sphere, _), _)| {
+                let m = self.spheres.material[sphere as usize] as usize;
+                self.pair_parameters(m, wall_material).kn_n_m / reference_kn_n_m
+            })
+            .sum()
     }
 
     /// Number of candidate sphere pairs in the neighbour list.
