@@ -123,7 +123,7 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         for r in &series {
             println!(
-                "{:<24} {:<17} VCI {:>5.1} %  σn {:>5.1} kPa  τp {:>6.1} kPa  dilation {:>5.2} %  contacts {:>6}  max force {:>7.1} N",
+                "{:<24} {:<17} VCI {:>5.1} %  σn {:>5.1} kPa  τp {:>6.1} kPa  dilation {:>5.2} %  contacts {:>6}  max force {:>7.1} N  {}",
                 r.run,
                 r.fouling,
                 r.vci_percent,
@@ -131,7 +131,8 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
                 r.peak_shear_stress_kpa,
                 r.max_dilation_percent,
                 r.contacts,
-                r.max_contact_force_n
+                r.max_contact_force_n,
+                r.fines_variant
             );
         }
         written

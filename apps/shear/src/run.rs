@@ -676,6 +676,7 @@ fn shear_loop(
         fines_adhesion_j_m2: fines_material.map(|m| m.adhesion_j_m2),
         fines_friction: fines_material.map(|m| m.friction),
         fines_kn_n_m: fines_material.map(|m| m.kn_n_m),
+        fines_rolling_friction: fines_material.map(|m| m.rolling_friction),
         ballast_friction: test.world.materials[0].friction,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,

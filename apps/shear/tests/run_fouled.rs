@@ -52,6 +52,11 @@ fn coal_fines_at_vci_20_are_placed_reported_and_sheared() {
     assert!(!stderr.contains("fines adhesive"), "{stderr}");
     assert_eq!(s["fines_friction"].as_f64(), Some(0.35), "--fines-friction");
     assert_eq!(s["fines_kn_n_m"].as_f64(), Some(1.0e4), "--fines-stiffness");
+    assert_eq!(
+        s["fines_rolling_friction"].as_f64(),
+        Some(0.0),
+        "coal fines roll freely by default"
+    );
     // The fines on their own step: the ratio is reported and printed.
     let ratio = s["fines_step_ratio"]
         .as_u64()

@@ -456,10 +456,10 @@ pub fn analyze_series(
     write_json(&out.join("series.json"), &series, &mut written)?;
     write_csv(
         &out.join("series.csv"),
-        "run,fouling,vci_percent,normal_stress_kpa,peak_shear_stress_kpa,peak_stress_ratio,max_dilation_percent,geogrid,broken_bonds,contacts,ballast_contacts,ballast_coordination_number,mean_contact_force_n,max_contact_force_n",
+        "run,fouling,vci_percent,normal_stress_kpa,peak_shear_stress_kpa,peak_stress_ratio,max_dilation_percent,geogrid,broken_bonds,contacts,ballast_contacts,ballast_coordination_number,mean_contact_force_n,max_contact_force_n,fines_variant",
         series.iter().map(|r| {
             format!(
-                "{},{},{:.3},{:.3},{:.3},{:.4},{:.3},{},{},{},{},{},{:.4},{:.3}",
+                "{},{},{:.3},{:.3},{:.3},{:.4},{:.3},{},{},{},{},{},{:.4},{:.3},{}",
                 r.run,
                 r.fouling,
                 r.vci_percent,
@@ -474,7 +474,8 @@ pub fn analyze_series(
                 r.ballast_coordination_number
                     .map_or(String::new(), |c| format!("{c:.4}")),
                 r.mean_contact_force_n,
-                r.max_contact_force_n
+                r.max_contact_force_n,
+                r.fines_variant
             )
         }),
         &mut written,

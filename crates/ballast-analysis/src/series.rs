@@ -2,7 +2,8 @@
 //! strength, dilation and the contact network of one state per run, side by side.
 //!
 //! Each run directory holds the `summary.json` of `shear run` and `states/<label>/`. Runs are
-//! grouped by fouling model and normal stress; a run without fouling is VCI 0 of every model
+//! grouped by fouling model, the fines' contact constants and normal stress (clay grains of two
+//! stiffnesses are two lines, not one zigzag); a run without fouling is VCI 0 of every model
 //! at its normal stress, so each group's line starts at the fresh ballast.
 
 use std::path::{Path, PathBuf};
@@ -20,6 +21,10 @@ pub struct SeriesRun {
     pub run: String,
     /// `fresh`, `fines-coal`, `fines-clay`, `reduced-friction`, …
     pub fouling: String,
+    /// The fines' contact constants as the summary records them (`μ 0.2; kn 5080 N/m;
+    /// w 18 J/m²`; adhesion and rolling friction only when not 0); empty without fines.
+    #[serde(default)]
+    pub fines_variant: String,
     /// VCI, % (0 for fresh ballast).
     pub vci_percent: f64,
     /// Target normal stress, kPa.
@@ -44,6 +49,25 @@ pub struct SeriesRun {
     pub mean_contact_force_n: f64,
     /// Largest body–body contact force of the state, N.
     pub max_contact_force_n: f64,
+}
+
+/// [`SeriesRun::fines_variant`] of a summary.
+fn fines_variant(v: &serde_json::Value) -> String {
+    let num = |key: &str| v.get(key).and_then(|x| x.as_f64());
+    let mut parts = Vec::new();
+    if let Some(mu) = num("fines_friction") {
+        parts.push(format!("μ {mu}"));
+    }
+    if let Some(kn) = num("fines_kn_n_m") {
+        parts.push(format!("kn {kn} N/m"));
+    }
+    if let Some(w) = num("fines_adhesion_j_m2").filter(|&w| w != 0.0) {
+        parts.push(format!("w {w} J/m²"));
+    }
+    if let Some(mu_r) = num("fines_rolling_friction").filter(|&m| m != 0.0) {
+        parts.push(format!("μr {mu_r}"));
+    }
+    parts.join("; ")
 }
 
 fn field(v: &serde_json::Value, key: &str, path: &Path) -> Result<f64, DataError> {
@@ -74,6 +98,7 @@ pub fn read_series_run(dir: &Path, label: &str) -> Result<SeriesRun, DataError> 
             |s| s.to_string_lossy().into_owned(),
         ),
         fouling,
+        fines_variant: fines_variant(&v),
         vci_percent,
         normal_stress_kpa: field(&v, "normal_stress_kpa", &path)?,
         peak_shear_stress_kpa: field(&v, "peak_shear_stress_kpa", &path)?,
@@ -89,19 +114,22 @@ pub fn read_series_run(dir: &Path, label: &str) -> Result<SeriesRun, DataError> 
     })
 }
 
-/// A line of the series: one fouling model at one normal stress, by rising VCI.
+/// A line of the series: one fouling model with one set of fines constants at one normal
+/// stress, by rising VCI.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeriesGroup {
     /// Fouling model (`fresh` when the series has no fouled run at this stress).
     pub fouling: String,
+    /// The fines' constants of the line's fouled runs ([`SeriesRun::fines_variant`]).
+    pub fines_variant: String,
     /// Normal stress, kPa.
     pub normal_stress_kpa: f64,
     /// Indices into the runs, by rising VCI.
     pub runs: Vec<usize>,
 }
 
-/// Group `runs` by (fouling model, normal stress to 0.1 kPa), fresh runs joining every model
-/// at their stress; each group by rising VCI.
+/// Group `runs` by (fouling model, fines constants, normal stress to 0.1 kPa), fresh runs
+/// joining every line at their stress; each group by rising VCI.
 pub fn group_series(runs: &[SeriesRun]) -> Vec<SeriesGroup> {
     let same = |a: f64, b: f64| (a - b).abs() < 0.05;
     let mut groups: Vec<SeriesGroup> = Vec::new();
@@ -109,13 +137,15 @@ pub fn group_series(runs: &[SeriesRun]) -> Vec<SeriesGroup> {
         if r.fouling == "fresh" || r.geogrid {
             continue;
         }
-        match groups
-            .iter_mut()
-            .find(|g| g.fouling == r.fouling && same(g.normal_stress_kpa, r.normal_stress_kpa))
-        {
+        match groups.iter_mut().find(|g| {
+            g.fouling == r.fouling
+                && g.fines_variant == r.fines_variant
+                && same(g.normal_stress_kpa, r.normal_stress_kpa)
+        }) {
             Some(g) => g.runs.push(k),
             None => groups.push(SeriesGroup {
                 fouling: r.fouling.clone(),
+                fines_variant: r.fines_variant.clone(),
                 normal_stress_kpa: r.normal_stress_kpa,
                 runs: vec![k],
             }),
@@ -136,6 +166,7 @@ pub fn group_series(runs: &[SeriesRun]) -> Vec<SeriesGroup> {
         if !joined {
             groups.push(SeriesGroup {
                 fouling: "fresh".into(),
+                fines_variant: String::new(),
                 normal_stress_kpa: r.normal_stress_kpa,
                 runs: vec![k],
             });
@@ -148,6 +179,7 @@ pub fn group_series(runs: &[SeriesRun]) -> Vec<SeriesGroup> {
     groups.sort_by(|a, b| {
         a.fouling
             .cmp(&b.fouling)
+            .then(a.fines_variant.cmp(&b.fines_variant))
             .then(a.normal_stress_kpa.total_cmp(&b.normal_stress_kpa))
     });
     groups

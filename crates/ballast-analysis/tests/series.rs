@@ -159,3 +159,94 @@ fn series_names_the_missing_summary() {
     let e = read_series(&[d], "strain_10pct").unwrap_err().to_string();
     assert!(e.contains("peak_shear_stress_kpa"), "{e}");
 }
+
+/// A fouled run's summary with its fines' constants.
+fn fines_summary(
+    preset: &str,
+    vci: f64,
+    peak: f64,
+    kn: f64,
+    w: f64,
+    mu_r: f64,
+) -> serde_json::Value {
+    let mut s = summary(Some(preset), Some(vci), 51.0, peak);
+    let m = s.as_object_mut().unwrap();
+    m.insert("fines_friction".into(), 0.2.into());
+    m.insert("fines_kn_n_m".into(), kn.into());
+    m.insert("fines_adhesion_j_m2".into(), w.into());
+    m.insert("fines_rolling_friction".into(), mu_r.into());
+    s
+}
+
+#[test]
+fn runs_whose_fines_differ_are_separate_lines() {
+    let base = dir("variants");
+    let runs: Vec<(&str, serde_json::Value)> = vec![
+        ("fresh_51", summary(None, None, 51.0, 100.0)),
+        (
+            "clay_stiff_20",
+            fines_summary("fines-clay", 20.0, 90.0, 12700.0, 18.0, 0.0),
+        ),
+        (
+            "clay_soft_20",
+            fines_summary("fines-clay", 20.0, 95.0, 5080.0, 18.0, 0.0),
+        ),
+        (
+            "clay_soft_40",
+            fines_summary("fines-clay", 40.0, 85.0, 5080.0, 18.0, 0.0),
+        ),
+        (
+            "coal_20",
+            fines_summary("fines-coal", 20.0, 92.0, 12700.0, 0.0, 0.3),
+        ),
+    ];
+    let mut dirs = Vec::new();
+    for (name, s) in runs {
+        let d = base.join(name);
+        write_run(&d, s, 1, 100.0);
+        dirs.push(d);
+    }
+    let series = read_series(&dirs, "strain_10pct").unwrap();
+    assert_eq!(series[0].fines_variant, "", "fresh ballast has no fines");
+    assert_eq!(series[2].fines_variant, "μ 0.2; kn 5080 N/m; w 18 J/m²");
+    // No adhesion is not written; a rolling friction is.
+    assert_eq!(series[4].fines_variant, "μ 0.2; kn 12700 N/m; μr 0.3");
+    let lines: Vec<(String, String, Vec<usize>)> = group_series(&series)
+        .iter()
+        .map(|g| (g.fouling.clone(), g.fines_variant.clone(), g.runs.clone()))
+        .collect();
+    // The two clays are two lines, each starting at the fresh run: merged, the stiff clay's
+    // point would sit beside the soft one's at VCI 20 % on one line.
+    assert_eq!(
+        lines,
+        vec![
+            (
+                "fines-clay".into(),
+                "μ 0.2; kn 12700 N/m; w 18 J/m²".into(),
+                vec![0, 1]
+            ),
+            (
+                "fines-clay".into(),
+                "μ 0.2; kn 5080 N/m; w 18 J/m²".into(),
+                vec![0, 2, 3]
+            ),
+            (
+                "fines-coal".into(),
+                "μ 0.2; kn 12700 N/m; μr 0.3".into(),
+                vec![0, 4]
+            ),
+        ]
+    );
+    let out = base.join("out");
+    analyze_series(&dirs, &out, "strain_10pct", &AnalyzeOptions::default()).unwrap();
+    let csv = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    let head = csv.lines().next().unwrap();
+    assert!(head.ends_with(",fines_variant"), "{head}");
+    assert!(
+        csv.lines()
+            .nth(3)
+            .unwrap()
+            .ends_with(",μ 0.2; kn 5080 N/m; w 18 J/m²"),
+        "{csv}"
+    );
+}

@@ -99,6 +99,10 @@ pub struct Summary {
     /// with fines.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fines_kn_n_m: Option<f64>,
+    /// Rolling friction μ_r of the fines' material (the `rrlinear` law; 0 for none), with
+    /// fines.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fines_rolling_friction: Option<f64>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
     /// Geogrid bonds broken during the test.

@@ -44,7 +44,10 @@ impl SeriesFigure<'_> {
                 .iter()
                 .map(|&i| (self.runs[i].vci_percent, value(&self.runs[i])))
                 .collect();
-            let label = format!("{} {:.0} kPa", g.fouling, g.normal_stress_kpa);
+            let label = match g.fines_variant.as_str() {
+                "" => format!("{} {:.0} kPa", g.fouling, g.normal_stress_kpa),
+                v => format!("{} ({v}) {:.0} kPa", g.fouling, g.normal_stress_kpa),
+            };
             let colour = labelled_line(&mut c, k, pts.clone(), label, text)?;
             c.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled())))
                 .map_err(pe)?;
