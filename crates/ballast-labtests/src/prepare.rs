@@ -379,7 +379,7 @@ pub fn prepare(
         // plate, and faster under lighter local damping.
         let damping = world.local_damping;
         world.local_damping = 0.3;
-        let compact_max = ((0.1 / dt) as u64).min(60_000);
+        let compact_max = sp.precompaction_cap(dt);
         let mut contacts = 0usize;
         let mut at_rest = false;
         for steps in 0..compact_max {
@@ -411,7 +411,7 @@ pub fn prepare(
         world.local_damping = damping;
         if !at_rest {
             warning = Some(format!(
-                "pre-compaction at specimen.precompaction_stress_pa = {} did not come to rest in {compact_max} steps (plate still moving at {plate_speed:.2e} m/s, fastest particle {:.2e} m/s, unbalanced force ratio {:.1e})",
+                "pre-compaction at specimen.precompaction_stress_pa = {} did not come to rest in {compact_max} steps (specimen.precompaction_max_steps; plate still moving at {plate_speed:.2e} m/s, fastest particle {:.2e} m/s, unbalanced force ratio {:.1e})",
                 sp.precompaction_stress_pa,
                 max_speed(&world),
                 world.unbalanced_force_ratio()

@@ -62,6 +62,19 @@ pub struct SpecimenSection {
     pub packing_friction: f64,
     /// Stress of the top plate while compacting, Pa.
     pub precompaction_stress_pa: f64,
+    /// Most steps of the pre-compaction (default: 0.1 s of steps, at most 60 000). It ends
+    /// earlier once the packing is at rest; at the cap the run warns how far from rest it is.
+    /// (Always serialized, as `test.consolidation_max_steps`.)
+    #[serde(default)]
+    pub precompaction_max_steps: Option<u64>,
+}
+
+impl SpecimenSection {
+    /// The pre-compaction's step cap for time step `dt_s`.
+    pub fn precompaction_cap(&self, dt_s: f64) -> u64 {
+        self.precompaction_max_steps
+            .unwrap_or(((0.1 / dt_s) as u64).min(60_000))
+    }
 }
 
 /// `[ballast]` and `[walls]` contact constants (linear law, PFC-style per-body stiffness).
@@ -259,6 +272,9 @@ impl DirectShearScene {
                 "test.servo_integral_fraction must be in [0, 0.1] (got {})",
                 t.servo_integral_fraction
             ));
+        }
+        if self.specimen.precompaction_max_steps == Some(0) {
+            return Err("specimen.precompaction_max_steps must be ≥ 1 (got 0)".into());
         }
         if t.consolidation_max_steps == Some(0) {
             return Err("test.consolidation_max_steps must be ≥ 1 (got 0)".into());

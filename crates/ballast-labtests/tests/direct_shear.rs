@@ -156,6 +156,26 @@ fn bad_scene_fields_are_named() {
     )
     .unwrap();
     assert_eq!(s.test.consolidation_cap(1e-6), 250_000);
+    // The pre-compaction's cap the same way: 0.1 s of steps, at most 60 000, unless given.
+    for bad in ["0", "-5", "1.5"] {
+        let e = parse_err(&q.replace(
+            "[specimen]\n",
+            &format!("[specimen]\nprecompaction_max_steps = {bad}\n"),
+        ));
+        assert!(e.contains("precompaction_max_steps"), "{bad}: {e}");
+    }
+    let s = DirectShearScene::parse(&q, scenes_dir()).unwrap();
+    assert_eq!(s.specimen.precompaction_cap(1e-6), 60_000);
+    assert_eq!(s.specimen.precompaction_cap(4e-6), 25_000);
+    let s = DirectShearScene::parse(
+        &q.replace(
+            "[specimen]\n",
+            "[specimen]\nprecompaction_max_steps = 200000\n",
+        ),
+        scenes_dir(),
+    )
+    .unwrap();
+    assert_eq!(s.specimen.precompaction_cap(1e-6), 200_000);
 }
 
 #[test]
