@@ -69,11 +69,15 @@ pub struct SpecimenSection {
     pub precompaction_max_steps: Option<u64>,
 }
 
+/// A stage's step cap: `given`, else `default_s` of steps of `dt_s`, at most 60 000.
+fn step_cap(given: Option<u64>, default_s: f64, dt_s: f64) -> u64 {
+    given.unwrap_or(((default_s / dt_s) as u64).min(60_000))
+}
+
 impl SpecimenSection {
-    /// The pre-compaction's step cap for time step `dt_s`.
+    /// The pre-compaction's step cap for time step `dt_s` (default 0.1 s of steps).
     pub fn precompaction_cap(&self, dt_s: f64) -> u64 {
-        self.precompaction_max_steps
-            .unwrap_or(((0.1 / dt_s) as u64).min(60_000))
+        step_cap(self.precompaction_max_steps, 0.1, dt_s)
     }
 }
 
@@ -138,10 +142,9 @@ pub struct TestSection {
 }
 
 impl TestSection {
-    /// The consolidation's step cap for time step `dt_s`.
+    /// The consolidation's step cap for time step `dt_s` (default 0.06 s of steps).
     pub fn consolidation_cap(&self, dt_s: f64) -> u64 {
-        self.consolidation_max_steps
-            .unwrap_or(((0.06 / dt_s) as u64).min(60_000))
+        step_cap(self.consolidation_max_steps, 0.06, dt_s)
     }
 }
 
@@ -273,11 +276,16 @@ impl DirectShearScene {
                 t.servo_integral_fraction
             ));
         }
-        if self.specimen.precompaction_max_steps == Some(0) {
-            return Err("specimen.precompaction_max_steps must be ≥ 1 (got 0)".into());
-        }
-        if t.consolidation_max_steps == Some(0) {
-            return Err("test.consolidation_max_steps must be ≥ 1 (got 0)".into());
+        for (name, cap) in [
+            (
+                "specimen.precompaction_max_steps",
+                self.specimen.precompaction_max_steps,
+            ),
+            ("test.consolidation_max_steps", t.consolidation_max_steps),
+        ] {
+            if cap == Some(0) {
+                return Err(format!("{name} must be ≥ 1 (got 0)"));
+            }
         }
         if !(t.plate_mass_kg.is_finite() && t.plate_mass_kg >= 0.0) {
             return Err(format!(

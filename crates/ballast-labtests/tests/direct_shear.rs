@@ -139,43 +139,45 @@ fn bad_scene_fields_are_named() {
     );
     let e = parse_err(&q.replace("normal_stress_pa = 51000.0", "normal_stress_pa = 0.0"));
     assert!(e.contains("test.normal_stress_pa"), "{e}");
+    // Absent: 0.06 s (consolidation) or 0.1 s (pre-compaction) of steps, at most 60 000;
+    // given: exactly that many; 0, negative or fractional: refused, naming the field.
+    let consolidation = |s: &DirectShearScene, dt| s.test.consolidation_cap(dt);
+    let precompaction = |s: &DirectShearScene, dt| s.specimen.precompaction_cap(dt);
+    step_cap_field(&q, "[test]", "consolidation_max_steps", consolidation, 0.06);
+    step_cap_field(
+        &q,
+        "[specimen]",
+        "precompaction_max_steps",
+        precompaction,
+        0.1,
+    );
+}
+
+/// A stage's step cap `field` in `section` of scene `q`: refused when bad, the default
+/// `default_s` of steps (at most 60 000) when absent, the value when given.
+fn step_cap_field(
+    q: &str,
+    section: &str,
+    field: &str,
+    cap: impl Fn(&DirectShearScene, f64) -> u64,
+    default_s: f64,
+) {
+    let with = |v: &str| {
+        q.replace(
+            &format!("{section}\n"),
+            &format!("{section}\n{field} = {v}\n"),
+        )
+    };
     for bad in ["0", "-5", "1.5"] {
-        let e = parse_err(&q.replace(
-            "[test]\n",
-            &format!("[test]\nconsolidation_max_steps = {bad}\n"),
-        ));
-        assert!(e.contains("consolidation_max_steps"), "{bad}: {e}");
+        let e = parse_err(&with(bad));
+        assert!(e.contains(field), "{bad}: {e}");
     }
-    // Absent: 0.06 s of steps, at most 60 000; given: exactly that many.
-    let s = DirectShearScene::parse(&q, scenes_dir()).unwrap();
-    assert_eq!(s.test.consolidation_cap(1e-6), 60_000);
-    assert_eq!(s.test.consolidation_cap(2e-6), 30_000);
-    let s = DirectShearScene::parse(
-        &q.replace("[test]\n", "[test]\nconsolidation_max_steps = 250000\n"),
-        scenes_dir(),
-    )
-    .unwrap();
-    assert_eq!(s.test.consolidation_cap(1e-6), 250_000);
-    // The pre-compaction's cap the same way: 0.1 s of steps, at most 60 000, unless given.
-    for bad in ["0", "-5", "1.5"] {
-        let e = parse_err(&q.replace(
-            "[specimen]\n",
-            &format!("[specimen]\nprecompaction_max_steps = {bad}\n"),
-        ));
-        assert!(e.contains("precompaction_max_steps"), "{bad}: {e}");
-    }
-    let s = DirectShearScene::parse(&q, scenes_dir()).unwrap();
-    assert_eq!(s.specimen.precompaction_cap(1e-6), 60_000);
-    assert_eq!(s.specimen.precompaction_cap(4e-6), 25_000);
-    let s = DirectShearScene::parse(
-        &q.replace(
-            "[specimen]\n",
-            "[specimen]\nprecompaction_max_steps = 200000\n",
-        ),
-        scenes_dir(),
-    )
-    .unwrap();
-    assert_eq!(s.specimen.precompaction_cap(1e-6), 200_000);
+    let s = DirectShearScene::parse(q, scenes_dir()).unwrap();
+    assert_eq!(cap(&s, 1e-6), 60_000, "{field}: capped at 60 000");
+    let dt = default_s / 25_000.0;
+    assert_eq!(cap(&s, dt), 25_000, "{field}: {default_s} s of steps");
+    let s = DirectShearScene::parse(&with("250000"), scenes_dir()).unwrap();
+    assert_eq!(cap(&s, 1e-6), 250_000, "{field}: as given");
 }
 
 #[test]
