@@ -3,23 +3,26 @@
 //! - `shear analyze STATE_OR_RUNDIR --out DIR`
 //! - `shear analyze envelope RUNDIR... --out DIR [--sigma-c-mpa 130]`
 //! - `shear analyze series RUNDIR... --out DIR [--state strain_10pct]`
+//! - `shear analyze compare RUNDIR... --out DIR [--band-percent 2]`
 //!
 //! The work is done by `ballast-analysis`; this file only reads the arguments.
 
 use std::path::PathBuf;
 
-use ballast_analysis::{analyze_envelope, analyze_path, analyze_series, AnalyzeOptions};
+use ballast_analysis::{
+    analyze_compare, analyze_envelope, analyze_path, analyze_series, AnalyzeOptions,
+};
 use clap::Args;
 
 /// Arguments of `shear analyze`.
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// A state directory (bodies.csv + contacts.csv) or a run directory (states/<label>/ +
-    /// curve.csv); or the word `envelope` or `series` followed by run directories.
+    /// curve.csv); or the word `envelope`, `series` or `compare` followed by run directories.
     #[arg(
         required = true,
         num_args = 1..,
-        value_name = "STATE_OR_RUNDIR | envelope RUNDIR... | series RUNDIR..."
+        value_name = "STATE_OR_RUNDIR | envelope RUNDIR... | series RUNDIR... | compare RUNDIR..."
     )]
     pub inputs: Vec<PathBuf>,
     /// Output directory.
@@ -62,6 +65,9 @@ pub struct AnalyzeArgs {
     /// Uniaxial compressive strength of the parent rock σc for the envelope, MPa.
     #[arg(long, default_value_t = 130.0)]
     pub sigma_c_mpa: f64,
+    /// For `compare`: width of the bands of shear strain whose mean τ is compared, %.
+    #[arg(long, default_value_t = 2.0)]
+    pub band_percent: f64,
 }
 
 fn check(name: &str, v: f64) -> Result<f64, String> {
@@ -136,10 +142,34 @@ pub fn run(args: AnalyzeArgs) -> Result<(), String> {
             );
         }
         written
+    } else if args.inputs[0].as_os_str() == "compare" && !args.inputs[0].exists() {
+        let band = check("band-percent", args.band_percent)?;
+        let (runs, written) = analyze_compare(&args.inputs[1..], &args.out, band, &opts)
+            .map_err(|e| e.to_string())?;
+        for r in &runs {
+            let bands: Vec<String> = r
+                .bands
+                .iter()
+                .map(|b| match b.difference_percent {
+                    Some(d) => format!("{:.1} ({d:+.1} %)", b.shear_stress_kpa),
+                    None => format!("{:.1}", b.shear_stress_kpa),
+                })
+                .collect();
+            println!(
+                "{:<48} τp {:>6.1} kPa ({:+.1} %) at {:>5.2} %  dilation {:>5.2} %  band means {}",
+                r.label(),
+                r.peak_shear_stress_kpa,
+                r.peak_difference_percent,
+                r.shear_strain_at_peak_percent,
+                r.max_dilation_percent,
+                bands.join(", ")
+            );
+        }
+        written
     } else {
         if args.inputs.len() > 1 {
             return Err(format!(
-                "shear analyze takes one state or run directory (got {}); use `shear analyze envelope RUNDIR...` or `shear analyze series RUNDIR...` for several runs",
+                "shear analyze takes one state or run directory (got {}); use `shear analyze envelope|series|compare RUNDIR...` for several runs",
                 args.inputs.len()
             ));
         }

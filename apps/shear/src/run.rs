@@ -20,6 +20,7 @@ mod rate_check;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use ballast_boundary::MovingHalf;
 use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
@@ -52,6 +53,19 @@ pub struct RunArgs {
     /// Shear velocity of the lower half, m/s (overrides test.shear_velocity_m_s).
     #[arg(long)]
     pub shear_velocity: Option<f64>,
+    /// PFC local damping α of the test (consolidation and shearing), 0 ≤ α < 1 (overrides
+    /// test.local_damping; the specimen's preparation keeps its own).
+    #[arg(long, allow_negative_numbers = true)]
+    pub local_damping: Option<f64>,
+    /// PFC local damping α while shearing only (the consolidation keeps --local-damping or
+    /// test.local_damping; overrides test.shear_local_damping).
+    #[arg(long, allow_negative_numbers = true)]
+    pub shear_local_damping: Option<f64>,
+    /// Which half moves while shearing: `lower` (the laboratory test) or `upper` (the upper
+    /// half and plate at −v: the same test in the lower half's frame; overrides
+    /// test.moving_half).
+    #[arg(long, value_parser = ["lower", "upper"])]
+    pub moving_half: Option<String>,
     /// Smaller specimen with the same physics and gradation: half-size box, half the shear.
     #[arg(long)]
     pub quick: bool,
@@ -151,6 +165,18 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if let Some(v) = args.shear_velocity {
         scene.test.shear_velocity_m_s = v;
+    }
+    if let Some(a) = args.local_damping {
+        scene.test.local_damping = a;
+    }
+    if let Some(a) = args.shear_local_damping {
+        scene.test.shear_local_damping = Some(a);
+    }
+    if let Some(h) = &args.moving_half {
+        scene.test.moving_half = match h.as_str() {
+            "upper" => MovingHalf::Upper,
+            _ => MovingHalf::Lower,
+        };
     }
     if args.spheres {
         scene.specimen.shape = Shape::Spheres;
@@ -482,6 +508,9 @@ fn shear(
     opts: &Recording,
 ) -> Result<Summary, String> {
     test.shear_velocity_m_s = scene.test.shear_velocity_m_s;
+    if let Some(a) = scene.test.shear_local_damping {
+        test.world.local_damping = a;
+    }
     let creep = test.consolidation_creep_m_s;
     let total = test.steps_for(scene.test.shear_displacement_m);
     let inertial = test.inertial_number();
@@ -678,6 +707,8 @@ fn shear_loop(
         fines_kn_n_m: fines_material.map(|m| m.kn_n_m),
         fines_rolling_friction: fines_material.map(|m| m.rolling_friction),
         ballast_friction: test.world.materials[0].friction,
+        local_damping: test.world.local_damping,
+        moving_half: test.moving_half.name().into(),
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
     };
@@ -721,6 +752,28 @@ mod tests {
         assert!(
             err.contains("--seed") && err.contains("--specimen"),
             "{err}"
+        );
+    }
+
+    #[test]
+    fn local_damping_overrides_the_test_and_is_checked() {
+        let parse =
+            |args: &[&str]| Cli::try_parse_from(std::iter::once("run").chain(args.iter().copied()));
+        let quick = load_scene(&parse(&[]).unwrap().run).unwrap();
+        assert_eq!(quick.test.local_damping, 0.7);
+        let light = load_scene(&parse(&["--local-damping", "0.1"]).unwrap().run).unwrap();
+        assert_eq!(light.test.local_damping, 0.1);
+        for bad in ["1", "-0.2"] {
+            let err = load_scene(&parse(&["--local-damping", bad]).unwrap().run).unwrap_err();
+            assert!(err.contains("test.local_damping"), "{bad}: {err}");
+            let err = load_scene(&parse(&["--shear-local-damping", bad]).unwrap().run).unwrap_err();
+            assert!(err.contains("test.shear_local_damping"), "{bad}: {err}");
+        }
+        assert_eq!(quick.test.shear_local_damping, None);
+        let split = load_scene(&parse(&["--shear-local-damping", "0"]).unwrap().run).unwrap();
+        assert_eq!(
+            (split.test.local_damping, split.test.shear_local_damping),
+            (0.7, Some(0.0))
         );
     }
 }

@@ -1,5 +1,5 @@
 //! What `shear analyze` writes: JSON and CSV results and SVG/PNG pictures for a state directory,
-//! a run directory, or a set of runs (strength envelope).
+//! a run directory, or a set of runs (strength envelope, series, comparison).
 
 use std::path::{Path, PathBuf};
 
@@ -7,6 +7,7 @@ use ballast_core::curve::read_curve_csv;
 use ballast_core::DataError;
 use serde::Serialize;
 
+use crate::compare::{compare_runs, ComparedRun};
 use crate::curves::{analyze_curve, stress_ratio_at, CurveAnalysis, CurveOptions};
 use crate::envelope::{fit_envelope, EnvelopePoint, StrengthEnvelope, DEFAULT_SIGMA_C_PA};
 use crate::kinematics::{rotation_stats, shear_band, vertical_section, RotationStats, ShearBand};
@@ -490,4 +491,70 @@ pub fn analyze_series(
         &mut written,
     )?;
     Ok((series, written))
+}
+
+/// Compare runs of one test (`shear analyze compare RUNDIR...`): `compare.json`, `compare.csv`
+/// (a row per run and band of shear strain `band_percent` wide, with its difference from the
+/// first run) and `compare.svg`/`.png` (the runs' τ–ε and εv–ε curves, a line per run).
+pub fn analyze_compare(
+    runs: &[PathBuf],
+    out: &Path,
+    band_percent: f64,
+    opts: &AnalyzeOptions,
+) -> Result<(Vec<ComparedRun>, Vec<PathBuf>), DataError> {
+    let compared = compare_runs(runs, band_percent)?;
+    let mut written = Vec::new();
+    create_dir(out)?;
+    write_json(&out.join("compare.json"), &compared, &mut written)?;
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+    write_csv(
+        &out.join("compare.csv"),
+        "run,shear_velocity_m_s,time_step_s,inertial_number,local_damping,peak_shear_stress_kpa,peak_difference_percent,max_dilation_percent,from_percent,to_percent,shear_stress_kpa,difference_percent",
+        compared.iter().flat_map(|r| {
+            r.bands.iter().map(move |b| {
+                format!(
+                    "{},{},{},{},{},{:.4},{:.3},{:.4},{},{},{:.4},{}",
+                    r.run,
+                    opt(r.shear_velocity_m_s),
+                    opt(r.time_step_s),
+                    opt(r.inertial_number),
+                    r.local_damping.map_or(String::new(), |a| a.to_string()),
+                    r.peak_shear_stress_kpa,
+                    r.peak_difference_percent,
+                    r.max_dilation_percent,
+                    b.from_percent,
+                    b.to_percent,
+                    b.shear_stress_kpa,
+                    b.difference_percent
+                        .map_or(String::new(), |d| format!("{d:.3}"))
+                )
+            })
+        }),
+        &mut written,
+    )?;
+    let curves = runs
+        .iter()
+        .map(|r| {
+            let path = if r.is_dir() {
+                r.join("curve.csv")
+            } else {
+                r.clone()
+            };
+            read_curve_csv(&path)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let labels: Vec<String> = compared.iter().map(ComparedRun::label).collect();
+    picture(
+        &plots::CurvesFigure {
+            runs: labels
+                .iter()
+                .zip(&curves)
+                .map(|(l, c)| (l.as_str(), &c[..]))
+                .collect(),
+        },
+        &out.join("compare"),
+        opts,
+        &mut written,
+    )?;
+    Ok((compared, written))
 }

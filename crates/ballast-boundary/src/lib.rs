@@ -18,4 +18,4 @@ mod shear_box;
 pub mod stress;
 
 pub use servo::{servo_gain_bound, ServoPlate};
-pub use shear_box::{BoxForces, ShearBox, ShearBoxWalls};
+pub use shear_box::{BoxForces, MovingHalf, ShearBox, ShearBoxWalls};

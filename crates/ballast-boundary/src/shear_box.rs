@@ -9,11 +9,47 @@
 //!   the shear plane beyond the x = L end (x > L) that keeps the lower half's particles in;
 //! - the top plate (normal −z), moved by the servo.
 //!
+//! In the laboratory the lower half moves ([`MovingHalf::Lower`]). With
+//! [`MovingHalf::Upper`] the lower half stays and the upper half and the plate move the other
+//! way: the same test seen from the lower half. Contact mechanics cannot tell the two apart;
+//! PFC's local damping, which acts on each body's velocity in the world frame, can, so
+//! comparing them measures what the damping adds (docs/direct-shear.md). The shear
+//! displacement is always that of the lower half relative to the upper.
+//!
 //! The side walls reach `max_shear_m` + a margin beyond both ends so they cover the moving half.
 
 use ballast_contact::WallGeometry;
 use ballast_core::Vec3;
 use ballast_solver::{WallDef, World};
+
+/// Which half of the box moves while shearing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MovingHalf {
+    /// The lower half moves at +v, the upper half is fixed (the laboratory test).
+    #[default]
+    Lower,
+    /// The upper half and the top plate move at −v, the lower half is fixed.
+    Upper,
+}
+
+impl MovingHalf {
+    /// Velocities (lower half, upper half and plate) along x for relative shear velocity `v`.
+    pub fn velocities_m_s(self, v_m_s: f64) -> (f64, f64) {
+        match self {
+            MovingHalf::Lower => (v_m_s, 0.0),
+            MovingHalf::Upper => (0.0, -v_m_s),
+        }
+    }
+
+    /// `lower` or `upper`, as in the scene.
+    pub fn name(self) -> &'static str {
+        match self {
+            MovingHalf::Lower => "lower",
+            MovingHalf::Upper => "upper",
+        }
+    }
+}
 
 /// Geometry of the two-half box.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -213,9 +249,19 @@ impl ShearBoxWalls {
         }
     }
 
-    /// Move the top plate at `vz` m/s (upward positive).
+    /// Move the upper half's walls and the top plate at `vx` m/s along x (0 stops them); the
+    /// plate keeps its vertical (servo) velocity.
+    pub fn set_upper_velocity(&self, world: &mut World, vx_m_s: f64) {
+        for &k in &self.upper {
+            world.walls[k].velocity_m_s = Vec3::new(vx_m_s, 0.0, 0.0);
+        }
+        world.walls[self.plate].velocity_m_s.x = vx_m_s;
+    }
+
+    /// Move the top plate at `vz` m/s (upward positive); its horizontal velocity is that of
+    /// the upper half ([`ShearBoxWalls::set_upper_velocity`]).
     pub fn set_plate_velocity(&self, world: &mut World, vz_m_s: f64) {
-        world.walls[self.plate].velocity_m_s = Vec3::new(0.0, 0.0, vz_m_s);
+        world.walls[self.plate].velocity_m_s.z = vz_m_s;
     }
 
     /// Height of the top plate, m.
@@ -223,9 +269,12 @@ impl ShearBoxWalls {
         world.walls[self.plate].geometry.point().z
     }
 
-    /// Shear displacement of the lower half relative to its start at x = L/2, m.
+    /// Shear displacement of the lower half relative to the upper half, m (the floor starts
+    /// at x = L/2, the upper end wall at x = 0).
     pub fn shear_displacement_m(&self, world: &World, bx: &ShearBox) -> f64 {
-        world.walls[self.lower[0]].geometry.point().x - 0.5 * bx.length_m
+        world.walls[self.lower[0]].geometry.point().x
+            - 0.5 * bx.length_m
+            - world.walls[self.upper[0]].geometry.point().x
     }
 
     /// Forces on the box at the last step.
@@ -270,5 +319,24 @@ mod tests {
             ..bx
         };
         assert!(bad.validate().is_err());
+    }
+
+    #[test]
+    fn either_half_moves_at_the_relative_velocity() {
+        // The lower half at +v, or the upper half at −v: the same relative motion.
+        for half in [MovingHalf::Lower, MovingHalf::Upper] {
+            let (lower, upper) = half.velocities_m_s(0.2);
+            assert_eq!(lower - upper, 0.2, "{half:?}");
+            assert!(lower == 0.0 || upper == 0.0);
+        }
+        assert_eq!(MovingHalf::default(), MovingHalf::Lower);
+        #[derive(serde::Deserialize)]
+        struct T {
+            moving_half: MovingHalf,
+        }
+        let t: T = toml::from_str("moving_half = \"upper\"").unwrap();
+        assert_eq!(t.moving_half, MovingHalf::Upper);
+        assert_eq!(MovingHalf::Upper.name(), "upper");
+        assert!(toml::from_str::<T>("moving_half = \"top\"").is_err());
     }
 }

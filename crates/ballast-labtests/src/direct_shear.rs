@@ -2,7 +2,7 @@
 //! velocity while the servo holds σn (seed 001, Eq. 2–6, on the contact area (L − δ)·B).
 
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
-use ballast_boundary::{ServoPlate, ShearBox, ShearBoxWalls};
+use ballast_boundary::{MovingHalf, ServoPlate, ShearBox, ShearBoxWalls};
 use ballast_core::{CurvePoint, Vec3};
 use ballast_solver::timestep::TimeStep;
 use ballast_solver::{World, WorldState};
@@ -47,6 +47,8 @@ pub struct DirectShearTest {
     /// Mean descent speed of the plate over the last 1000–2000 steps of the consolidation,
     /// m/s (positive: the specimen still compacts under σn). 0 before consolidating.
     pub consolidation_creep_m_s: f64,
+    /// Which half moves while shearing.
+    pub moving_half: MovingHalf,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,
@@ -214,6 +216,7 @@ impl DirectShearTest {
             fines: fines_in,
             geogrid,
             consolidation_creep_m_s: 0.0,
+            moving_half: t.moving_half,
             contacts: 0,
             upper_weight_n: 0.0,
             steps: 0,
@@ -253,7 +256,8 @@ impl DirectShearTest {
     }
 
     /// One step: servo update of the plate, lower half at `shear_velocity` (0 while
-    /// consolidating).
+    /// consolidating), or the upper half and plate at −`shear_velocity` with
+    /// [`MovingHalf::Upper`].
     pub fn step(&mut self, shearing: bool) -> Result<ShearState, String> {
         if self.steps.is_multiple_of(50) {
             self.update_slow();
@@ -270,7 +274,19 @@ impl DirectShearTest {
         } else {
             0.0
         };
-        self.walls.set_lower_velocity(&mut self.world, vx);
+        let (lower, upper) = self.moving_half.velocities_m_s(vx);
+        if upper != 0.0 && st.shear_displacement_m == 0.0 {
+            // The first step of shearing with the upper half moving: the specimen, at rest
+            // in the lower half's frame until now, is seen from it, so every body gets the
+            // upper half's velocity too (the same test in that frame).
+            for k in 0..self.world.bodies.len() {
+                if !self.world.bodies.fixed[k] {
+                    self.world.bodies.vel[k].x += upper;
+                }
+            }
+        }
+        self.walls.set_lower_velocity(&mut self.world, lower);
+        self.walls.set_upper_velocity(&mut self.world, upper);
         if let Some(g) = &self.geogrid {
             g.move_clamps(&mut self.world, vx);
         }
@@ -433,6 +449,7 @@ impl DirectShearTest {
             fines: self.fines.clone(),
             geogrid: self.geogrid.clone(),
             consolidation_creep_m_s: self.consolidation_creep_m_s,
+            moving_half: self.moving_half,
             contacts: self.contacts,
             upper_weight_n: self.upper_weight_n,
             steps: self.steps,
@@ -462,6 +479,7 @@ impl DirectShearTest {
             fines: s.fines,
             geogrid: s.geogrid,
             consolidation_creep_m_s: s.consolidation_creep_m_s,
+            moving_half: s.moving_half,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,
@@ -547,6 +565,7 @@ pub struct DirectShearSaved {
     fines: Option<FinesInWorld>,
     geogrid: Option<GridInWorld>,
     consolidation_creep_m_s: f64,
+    moving_half: MovingHalf,
     contacts: usize,
     upper_weight_n: f64,
     steps: u64,

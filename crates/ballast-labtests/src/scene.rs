@@ -12,7 +12,7 @@ pub use geogrid::GeogridSection;
 
 use std::path::{Path, PathBuf};
 
-use ballast_boundary::ShearBox;
+use ballast_boundary::{MovingHalf, ShearBox};
 use ballast_core::Material;
 use serde::{Deserialize, Serialize};
 
@@ -117,8 +117,15 @@ pub struct TestSection {
     pub shear_velocity_m_s: f64,
     /// Fraction of the critical time step.
     pub safety_factor: f64,
-    /// PFC local damping.
+    /// PFC local damping α of the consolidation and, unless `shear_local_damping` says
+    /// otherwise, of the shearing.
     pub local_damping: f64,
+    /// PFC local damping α while shearing (default: `local_damping`). Local damping acts on
+    /// velocities in the world frame, so in a test where half the box moves it is not frame
+    /// invariant (docs/direct-shear.md); 0 shears with friction alone after a damped
+    /// consolidation. (Always serialized, as `consolidation_max_steps`.)
+    #[serde(default)]
+    pub shear_local_damping: Option<f64>,
     /// Servo: fraction of the stress error corrected per step.
     #[serde(default = "half")]
     pub servo_alpha: f64,
@@ -139,6 +146,11 @@ pub struct TestSection {
     /// not self-describing.)
     #[serde(default)]
     pub consolidation_max_steps: Option<u64>,
+    /// Which half moves while shearing: `lower` (the laboratory test, default) or `upper`
+    /// (the upper half and plate at −v). The same test in another frame; only local damping
+    /// tells them apart (docs/direct-shear.md).
+    #[serde(default)]
+    pub moving_half: MovingHalf,
 }
 
 impl TestSection {
@@ -264,6 +276,11 @@ impl DirectShearScene {
                 t.local_damping
             ));
         }
+        if let Some(a) = t.shear_local_damping.filter(|a| !(0.0..1.0).contains(a)) {
+            return Err(format!(
+                "test.shear_local_damping must be in [0, 1) (got {a})"
+            ));
+        }
         if !(t.servo_alpha > 0.0 && t.servo_alpha <= 1.0) {
             return Err(format!(
                 "test.servo_alpha must be in (0, 1] (got {})",
@@ -298,6 +315,12 @@ impl DirectShearScene {
         }
         if let Some(g) = self.geogrid() {
             g.validate(self.shear_box.length_m, self.shear_box.width_m)?;
+            if t.moving_half != MovingHalf::Lower {
+                return Err(
+                    "test.moving_half = \"upper\" is not supported with a [geogrid] (its clamps follow the lower half or the frame)"
+                        .into(),
+                );
+            }
         }
         Ok(())
     }

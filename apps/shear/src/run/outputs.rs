@@ -105,6 +105,10 @@ pub struct Summary {
     pub fines_rolling_friction: Option<f64>,
     /// Ballast–ballast friction of the test.
     pub ballast_friction: f64,
+    /// PFC local damping α while shearing.
+    pub local_damping: f64,
+    /// Which half of the box moved: `lower` or `upper`.
+    pub moving_half: String,
     /// Geogrid bonds broken during the test.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub broken_bonds: Option<u64>,
@@ -206,70 +210,5 @@ impl Recorders {
             v.finish().map_err(|e| e.to_string())?;
         }
         Ok(())
-    }
-}
-
-/// Mean τ over bands of shear strain `[k·w, (k+1)·w)` %, k = 0, 1, …: (from %, to %, mean τ
-/// kPa) for each band with rows that the curve shears through (a last band only begun is
-/// left out). Less noisy than the peak of a stick–slip curve, which is one row.
-pub fn band_means(curve: &[CurvePoint], width_percent: f64) -> Vec<(f64, f64, f64)> {
-    let reached = curve
-        .iter()
-        .map(|c| c.shear_strain_percent)
-        .fold(0.0, f64::max);
-    let mut sums: Vec<(f64, usize)> = Vec::new();
-    for c in curve {
-        if c.shear_strain_percent.is_nan() || c.shear_strain_percent < 0.0 {
-            continue;
-        }
-        let k = (c.shear_strain_percent / width_percent) as usize;
-        if sums.len() <= k {
-            sums.resize(k + 1, (0.0, 0));
-        }
-        sums[k].0 += c.shear_stress_kpa;
-        sums[k].1 += 1;
-    }
-    sums.iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(k, s)| {
-            let lo = k as f64 * width_percent;
-            (lo, lo + width_percent, s.0 / s.1 as f64)
-        })
-        // Rows are written at the end of each output interval: the last reaches the band's
-        // end only to round-off.
-        .filter(|b| reached >= b.1 * (1.0 - 1e-6))
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn band_means_average_the_rows_of_each_band() {
-        // τ = 10·ε at ε = 0.0, 0.1, …, 4.5 %: rows 0.0–1.9 in the first band (mean 9.5 kPa),
-        // 2.0–3.9 in the second (29.5 kPa); 4.0–4.5 only begin the third, which is left out.
-        let curve: Vec<CurvePoint> = (0..=45)
-            .map(|k| CurvePoint {
-                shear_strain_percent: k as f64 * 0.1 + 1e-9,
-                shear_stress_kpa: k as f64,
-                ..Default::default()
-            })
-            .collect();
-        let b = band_means(&curve, 2.0);
-        assert_eq!(b.len(), 2);
-        for ((lo, hi, mean), (elo, emean)) in b.iter().zip([(0.0, 9.5), (2.0, 29.5)]) {
-            assert_eq!((*lo, *hi), (elo, elo + 2.0));
-            assert!((mean - emean).abs() < 1e-9, "{lo}: {mean}");
-        }
-        // A band without rows is left out, not reported as zero.
-        let sparse = [curve[0], curve[45]];
-        let b = band_means(&sparse, 2.0);
-        assert_eq!(b.iter().map(|x| x.0).collect::<Vec<_>>(), vec![0.0]);
-        // The last row ends its band to round-off: the band counts.
-        let mut to_two = curve[..21].to_vec();
-        to_two[20].shear_strain_percent = 2.0 - 1e-12;
-        assert_eq!(band_means(&to_two, 2.0).len(), 1);
     }
 }

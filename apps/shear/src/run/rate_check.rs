@@ -8,11 +8,10 @@
 
 use std::path::Path;
 
+use ballast_analysis::band_means;
 use ballast_core::curve::read_curve_csv;
 use ballast_labtests::DirectShearTest;
 use serde_json::{json, Value};
-
-use super::outputs::band_means;
 
 /// Steps a further realization is held under σn, per realization index.
 pub const HOLD_STEPS: u64 = 500;

@@ -1,0 +1,93 @@
+//! `--moving-half upper`: the same test seen from the lower half. Without local damping the
+//! contact mechanics cannot tell the frames apart, so the curve is the lower-half curve until
+//! the chaos of the packing amplifies round-off; the specimen itself has moved the other way.
+
+mod common;
+
+use std::path::Path;
+
+use ballast_core::curve::read_curve_csv;
+
+/// Mean x of the bodies of a state, m.
+fn mean_x_m(state: &Path) -> f64 {
+    let text = std::fs::read_to_string(state.join("bodies.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header.iter().position(|&h| h == "x_m").unwrap();
+    let xs: Vec<f64> = lines
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    xs.iter().sum::<f64>() / xs.len() as f64
+}
+
+#[test]
+fn the_upper_frame_gives_the_lower_frame_curve_without_local_damping() {
+    let (dir, scene) = common::small_scene("moving_half_test");
+    let scene = scene.to_str().unwrap();
+    let prepared = dir.join("prepared");
+    let (ok, _, err) = common::shear(&["run", scene, "--out", prepared.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let specimen = prepared.join("specimen.json");
+    let run = |half: &str| {
+        let out = dir.join(half);
+        let (ok, _, err) = common::shear(&[
+            "run",
+            scene,
+            "--specimen",
+            specimen.to_str().unwrap(),
+            "--local-damping",
+            "0",
+            "--moving-half",
+            half,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(ok, "{half}: {err}");
+        out
+    };
+    let (lower, upper) = (run("lower"), run("upper"));
+    assert_eq!(common::summary(&upper)["moving_half"], "upper");
+    assert_eq!(common::summary(&lower)["moving_half"], "lower");
+    let a = read_curve_csv(&lower.join("curve.csv")).unwrap();
+    let b = read_curve_csv(&upper.join("curve.csv")).unwrap();
+    assert_eq!(a.len(), b.len());
+    // The shear displacement is relative: the same rows.
+    for (p, q) in a.iter().zip(&b) {
+        assert!(
+            (p.shear_displacement_mm - q.shear_displacement_mm).abs() < 1e-9,
+            "{} vs {} mm",
+            p.shear_displacement_mm,
+            q.shear_displacement_mm
+        );
+    }
+    // Over the first 0.2 mm the two frames differ only by round-off (the positions differ by a
+    // uniform shift), which has not yet grown: τ, σn and the plate agree to 1e-6 of their
+    // scale. A frame change done wrong (the specimen left at rest while the walls move, the
+    // displacement of one half alone) differs here by orders of magnitude more.
+    for (p, q) in a
+        .iter()
+        .zip(&b)
+        .filter(|(p, _)| p.shear_displacement_mm <= 0.2)
+    {
+        let tol = 1e-6 * (p.normal_stress_kpa.abs() + 1.0);
+        assert!(
+            (p.shear_stress_kpa - q.shear_stress_kpa).abs() < tol
+                && (p.normal_stress_kpa - q.normal_stress_kpa).abs() < tol,
+            "at {} mm: τ {} vs {}, σn {} vs {}",
+            p.shear_displacement_mm,
+            p.shear_stress_kpa,
+            q.shear_stress_kpa,
+            p.normal_stress_kpa,
+            q.normal_stress_kpa
+        );
+        assert!((p.vertical_displacement_mm - q.vertical_displacement_mm).abs() < 1e-6);
+    }
+    // And the frames are really different: the lower half moved +δ in one, the upper half −δ
+    // in the other, so the mean position of the specimen differs by about δ.
+    let delta_m = a.last().unwrap().shear_displacement_mm * 1e-3;
+    let shift = mean_x_m(&lower.join("states/end")) - mean_x_m(&upper.join("states/end"));
+    assert!(
+        (shift - delta_m).abs() < 0.2 * delta_m,
+        "mean x differs by {shift} m, δ = {delta_m} m"
+    );
+}
