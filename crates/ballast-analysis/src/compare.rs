@@ -83,6 +83,9 @@ pub struct ComparedRun {
     pub max_dilation_percent: f64,
     /// Mean τ per band of shear strain.
     pub bands: Vec<ComparedBand>,
+    /// The curve itself (for the picture; not written to `compare.json`).
+    #[serde(skip)]
+    pub curve: Vec<CurvePoint>,
 }
 
 impl ComparedRun {
@@ -209,6 +212,7 @@ pub fn compare_runs(runs: &[PathBuf], band_percent: f64) -> Result<Vec<ComparedR
                 .map(|c| c.vertical_strain_percent)
                 .fold(f64::NEG_INFINITY, f64::max),
             bands,
+            curve,
         });
     }
     Ok(out)

@@ -532,24 +532,13 @@ pub fn analyze_compare(
         }),
         &mut written,
     )?;
-    let curves = runs
-        .iter()
-        .map(|r| {
-            let path = if r.is_dir() {
-                r.join("curve.csv")
-            } else {
-                r.clone()
-            };
-            read_curve_csv(&path)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
     let labels: Vec<String> = compared.iter().map(ComparedRun::label).collect();
     picture(
         &plots::CurvesFigure {
             runs: labels
                 .iter()
-                .zip(&curves)
-                .map(|(l, c)| (l.as_str(), &c[..]))
+                .zip(&compared)
+                .map(|(l, r)| (l.as_str(), &r.curve[..]))
                 .collect(),
         },
         &out.join("compare"),

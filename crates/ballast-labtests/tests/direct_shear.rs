@@ -139,6 +139,17 @@ fn bad_scene_fields_are_named() {
     );
     let e = parse_err(&q.replace("normal_stress_pa = 51000.0", "normal_stress_pa = 0.0"));
     assert!(e.contains("test.normal_stress_pa"), "{e}");
+    let e = parse_err(&q.replace("[test]\n", "[test]\nmoving_half = \"top\"\n"));
+    assert!(e.contains("moving_half") && e.contains("upper"), "{e}");
+    let e = parse_err(&q.replace("[test]\n", "[test]\nshear_local_damping = 1.5\n"));
+    assert!(e.contains("test.shear_local_damping"), "{e}");
+    // The geogrid's clamps follow the lower half: the other frame is refused, named.
+    let g = std::fs::read_to_string(scenes_dir().join("direct_shear_geogrid.toml")).unwrap();
+    let e = parse_err(&g.replace("[test]\n", "[test]\nmoving_half = \"upper\"\n"));
+    assert!(
+        e.contains("test.moving_half") && e.contains("geogrid"),
+        "{e}"
+    );
     // Absent: 0.06 s (consolidation) or 0.1 s (pre-compaction) of steps, at most 60 000;
     // given: exactly that many; 0, negative or fractional: refused, naming the field.
     let consolidation = |s: &DirectShearScene, dt| s.test.consolidation_cap(dt);

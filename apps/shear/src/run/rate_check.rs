@@ -8,8 +8,7 @@
 
 use std::path::Path;
 
-use ballast_analysis::band_means;
-use ballast_core::curve::read_curve_csv;
+use ballast_analysis::compare_runs;
 use ballast_labtests::DirectShearTest;
 use serde_json::{json, Value};
 
@@ -60,22 +59,26 @@ pub fn compare(pairs: &[Pair]) -> (f64, f64, f64, f64) {
     (m1, m2, percent(m1, m2), se)
 }
 
-/// Mean τ per band of shear strain of the curves at both rates, with their difference.
+/// Mean τ per band of shear strain of the curves at both rates, with their difference
+/// ([`compare_runs`] with the half-rate run as the reference).
 pub fn bands(full: &Path, half: &Path) -> Result<Vec<Value>, String> {
-    let read = |p: &Path| read_curve_csv(p).map_err(|e| format!("{}: {e}", p.display()));
-    let (a, b) = (
-        band_means(&read(full)?, BAND_PERCENT),
-        band_means(&read(half)?, BAND_PERCENT),
-    );
-    Ok(a.iter()
-        .filter_map(|&(lo, hi, t1)| {
-            let &(_, _, t2) = b.iter().find(|x| x.0 == lo)?;
+    let runs = compare_runs(&[half.to_path_buf(), full.to_path_buf()], BAND_PERCENT)
+        .map_err(|e| e.to_string())?;
+    let (half, full) = (&runs[0], &runs[1]);
+    Ok(full
+        .bands
+        .iter()
+        .filter_map(|b| {
+            let h = half
+                .bands
+                .iter()
+                .find(|x| x.from_percent == b.from_percent)?;
             Some(json!({
-                "from_percent": lo,
-                "to_percent": hi,
-                "shear_stress_kpa": t1,
-                "half_rate_shear_stress_kpa": t2,
-                "difference_percent": percent(t1, t2),
+                "from_percent": b.from_percent,
+                "to_percent": b.to_percent,
+                "shear_stress_kpa": b.shear_stress_kpa,
+                "half_rate_shear_stress_kpa": h.shear_stress_kpa,
+                "difference_percent": b.difference_percent?,
             }))
         })
         .collect())
