@@ -6,7 +6,8 @@
 //!   a constant velocity, upper half fixed, a top plate), with the wall indices it owns and the
 //!   forces it measures ([`ShearBox::measure`] → [`BoxForces`]).
 //! - [`ServoPlate`]: a PFC-style servo that sets the top plate's velocity from the stress
-//!   error, with the gain bounded from the contact stiffness ([`servo_gain_bound`]).
+//!   error, with the gain bounded from the plate's contact stiffness and dashpots
+//!   ([`servo_gain_bound`], [`PlateContacts`]).
 //! - [`stress`]: the contact-area correction and the shear-plane stresses of
 //!   Indraratna et al. (seed 001, Eq. 2–6).
 //!
@@ -17,5 +18,5 @@ mod servo;
 mod shear_box;
 pub mod stress;
 
-pub use servo::{servo_gain_bound, ServoPlate};
+pub use servo::{servo_gain_bound, PlateContacts, ServoPlate};
 pub use shear_box::{BoxForces, MovingHalf, ShearBox, ShearBoxWalls};

@@ -2,7 +2,7 @@
 //! velocity while the servo holds σn (seed 001, Eq. 2–6, on the contact area (L − δ)·B).
 
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
-use ballast_boundary::{MovingHalf, ServoPlate, ShearBox, ShearBoxWalls};
+use ballast_boundary::{MovingHalf, PlateContacts, ServoPlate, ShearBox, ShearBoxWalls};
 use ballast_core::{CurvePoint, Vec3};
 use ballast_solver::timestep::TimeStep;
 use ballast_solver::{World, WorldState};
@@ -49,7 +49,7 @@ pub struct DirectShearTest {
     pub consolidation_creep_m_s: f64,
     /// Which half moves while shearing.
     pub moving_half: MovingHalf,
-    contacts: usize,
+    contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,
 }
@@ -217,7 +217,7 @@ impl DirectShearTest {
             geogrid,
             consolidation_creep_m_s: 0.0,
             moving_half: t.moving_half,
-            contacts: 0,
+            contacts: PlateContacts::default(),
             upper_weight_n: 0.0,
             steps: 0,
         };
@@ -566,7 +566,7 @@ pub struct DirectShearSaved {
     geogrid: Option<GridInWorld>,
     consolidation_creep_m_s: f64,
     moving_half: MovingHalf,
-    contacts: usize,
+    contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,
 }

@@ -28,7 +28,7 @@
 //! The specimen is saved with its plate height and the porosity it has then; the direct shear
 //! test consolidates it under σn before shearing and reports the porosity at that point.
 
-use ballast_boundary::{ServoPlate, ShearBoxWalls};
+use ballast_boundary::{PlateContacts, ServoPlate, ShearBoxWalls};
 use ballast_core::{ClumpTemplate, Rng, Vec3};
 use ballast_solver::timestep::TimeStep;
 use ballast_solver::World;
@@ -380,7 +380,7 @@ pub fn prepare(
         let damping = world.local_damping;
         world.local_damping = 0.3;
         let compact_max = sp.precompaction_cap(dt);
-        let mut contacts = 0usize;
+        let mut contacts = PlateContacts::default();
         let mut at_rest = false;
         for steps in 0..compact_max {
             if steps.is_multiple_of(50) {
@@ -487,12 +487,16 @@ pub fn pair_kn(world: &World) -> f64 {
     world.pair_parameters(0, 1).kn_n_m
 }
 
-/// Contacts on the plate for the servo's gain bound G = α·A/(k_n·N_c·Δt): each counted by its
-/// normal stiffness as a share of the ballast's, [`pair_kn`], and rounded up, so that
-/// k_n·N_c is the stiffness on the plate (PFC's Σk_n). Soft fines touching the plate (adhesive
-/// clay sticks to it) then lower the gain by their stiffness, not by their number.
-pub fn plate_contacts(world: &World, idx: &ShearBoxWalls) -> usize {
-    world
-        .wall_contacts_by_stiffness(idx.plate, pair_kn(world))
-        .ceil() as usize
+/// Contacts on the plate for the servo's gain bound G = α·A/(k_n·N_c·Δt + C): each counted by
+/// its normal stiffness as a share of the ballast's, [`pair_kn`], and rounded up, so that
+/// k_n·N_c is the stiffness on the plate (PFC's Σk_n), and C the sum of their dashpots. Soft
+/// fines touching the plate (adhesive clay sticks to it) then lower the gain by their
+/// stiffness, not by their number.
+pub fn plate_contacts(world: &World, idx: &ShearBoxWalls) -> PlateContacts {
+    PlateContacts {
+        count: world
+            .wall_contacts_by_stiffness(idx.plate, pair_kn(world))
+            .ceil() as usize,
+        dashpot_n_s_m: world.wall_dashpot_n_s_m(idx.plate),
+    }
 }

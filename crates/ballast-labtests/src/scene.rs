@@ -94,7 +94,9 @@ pub struct MaterialSection {
     pub ks_n_m: f64,
     /// μ.
     pub friction: f64,
-    /// Critical damping ratio of the contact dashpots.
+    /// Critical damping ratio ζ of the contact dashpots. Between particles the larger of the
+    /// two materials' ζ; `[walls]` sets the ζ of every wall contact on its own (PFC: ball–facet
+    /// contacts have a model of their own), so ballast dashpots need not act on the plate.
     #[serde(default)]
     pub damping_ratio: f64,
     /// Rolling friction μ_r (PFC3D's rolling-resistance linear law; 0 = none).

@@ -154,6 +154,12 @@ impl BoxWorld {
         let m = 0.5 * l.length_m;
         let mut materials = vec![self.ballast.clone(), self.walls.clone()];
         materials.extend(self.extra_materials.iter().cloned());
+        // A wall contact has the walls' dashpot, not the larger of the two (PFC: ball–facet
+        // contacts have a model of their own): a dashpot on the plate answers the plate's
+        // own speed and the particles' rattling at once, and σn then swings by several %.
+        let pair_damping_ratios = (0..materials.len())
+            .map(|k| ((k, 1), self.walls.damping_ratio))
+            .collect();
         let b = WorldBuilder {
             materials,
             bodies,
@@ -161,6 +167,7 @@ impl BoxWorld {
             gravity_m_s2: Vec3::new(0.0, 0.0, -9.81),
             local_damping: self.local_damping,
             time_step: TimeStep::SafetyFactor(self.safety_factor),
+            pair_damping_ratios,
             domain_m: Some((
                 Vec3::new(-l.max_shear_m - m, -m, -m),
                 Vec3::new(

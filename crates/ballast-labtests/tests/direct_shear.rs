@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use ballast_labtests::prepare::plate_contacts;
 use ballast_labtests::{prepare, DirectShearScene, DirectShearTest};
 
 fn scenes_dir() -> PathBuf {
@@ -55,12 +56,18 @@ fn servo_holds_normal_stress_after_the_first_millimetre() {
         (floor_n - plate_n - weight_n).abs() < 0.03 * (plate_n + weight_n),
         "floor {floor_n:.1} N, plate {plate_n:.1} N + weight {weight_n:.1} N"
     );
+    let (worst, rows) = worst_normal_stress_error(&mut test, &scene);
+    assert!(rows >= 8, "{rows}");
+    assert!(worst < 0.02, "σn off its target by {:.2} %", worst * 100.0);
+}
+
+/// σn averaged over each 0.25 mm of shear past the first millimetre: the worst relative
+/// error from the target, and the number of averages.
+fn worst_normal_stress_error(test: &mut DirectShearTest, scene: &DirectShearScene) -> (f64, usize) {
     let target = scene.test.normal_stress_pa;
     let total = test.steps_for(scene.test.shear_displacement_m);
-    // Averages over each 0.25 mm of shear, as the curve rows are.
     let (mut sum, mut n, mut next) = (0.0, 0usize, 0.00125);
-    let mut worst: f64 = 0.0;
-    let mut rows = 0;
+    let (mut worst, mut rows) = (0.0f64, 0);
     for _ in 0..total {
         let s = test.step(true).unwrap();
         if s.shear_displacement_m > 0.001 {
@@ -68,16 +75,43 @@ fn servo_holds_normal_stress_after_the_first_millimetre() {
             n += 1;
         }
         if s.shear_displacement_m >= next {
-            let avg = sum / n as f64;
-            worst = worst.max((avg - target).abs() / target);
+            worst = worst.max((sum / n as f64 - target).abs() / target);
             rows += 1;
-            sum = 0.0;
-            n = 0;
+            (sum, n) = (0.0, 0);
             next += 0.00025;
         }
     }
-    assert!(rows >= 8, "{rows}");
-    assert!(worst < 0.02, "σn off its target by {:.2} %", worst * 100.0);
+    (worst, rows)
+}
+
+/// Contact dashpots (ζ = 0.3) between the particles and no local damping.
+/// - Walls without dashpots (`[walls] damping_ratio = 0`, PFC's own ball–facet model): the
+///   plate has none, and the servo holds σn within 2 %, as with local damping.
+/// - Walls with them: each plate contact answers the plate's speed at once with 2ζ√(m·k_n)·v.
+///   A gain bounded from the stiffness alone then drives σn to several times its target; the
+///   bound that counts the dashpots holds it, within the swings the dashpots add (10 %).
+#[test]
+fn servo_holds_normal_stress_with_contact_dashpots() {
+    let mut scene = small_scene();
+    scene.ballast.damping_ratio = 0.3;
+    scene.test.local_damping = 0.0;
+    let mut never = |_: &str, _: f64| true;
+    let prep = prepare(&scene, &mut never).unwrap();
+    for (walls_zeta, tolerance) in [(0.0, 0.02), (0.3, 0.10)] {
+        scene.walls.damping_ratio = walls_zeta;
+        let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+        test.consolidate(20_000).unwrap();
+        let plate = plate_contacts(&test.world, &test.walls);
+        assert!(plate.count > 0);
+        assert_eq!(plate.dashpot_n_s_m > 0.0, walls_zeta > 0.0, "{plate:?}");
+        let (worst, rows) = worst_normal_stress_error(&mut test, &scene);
+        assert!(rows >= 8, "{rows}");
+        assert!(
+            worst < tolerance,
+            "walls ζ {walls_zeta}: σn off its target by {:.2} %",
+            worst * 100.0
+        );
+    }
 }
 
 #[test]

@@ -473,7 +473,7 @@ fn soft_fines_on_the_plate_barely_slow_its_servo() {
     let raw = w.wall_contact_count(plate);
     let ballast_on_plate = raw - fines_on_plate;
     assert_eq!(
-        plate_contacts(w, &test.walls),
+        plate_contacts(w, &test.walls).count,
         ballast_on_plate + 1,
         "the plate's contacts counted by stiffness (k_n {} N/m for one)",
         pair_kn(w)

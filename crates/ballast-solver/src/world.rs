@@ -30,6 +30,10 @@ pub struct WorldBuilder {
     pub skin_fraction: f64,
     /// Law per material pair (default: linear for all).
     pub laws: Vec<((usize, usize), Law)>,
+    /// Damping ratio ζ per material pair, replacing the combined max(ζ1, ζ2) (PFC gives
+    /// ball–facet contacts a model of their own). It may only lower ζ, so the critical time
+    /// step, estimated from the combined ζ, stays safe.
+    pub pair_damping_ratios: Vec<((usize, usize), f64)>,
     /// Optional domain box: a body leaving it stops the run.
     pub domain_m: Option<(Vec3, Vec3)>,
     /// Largest overlap allowed, as a fraction of the smaller radius, before the run stops.
@@ -49,6 +53,7 @@ impl Default for WorldBuilder {
             time_step: TimeStep::SafetyFactor(0.2),
             skin_fraction: 0.5,
             laws: Vec::new(),
+            pair_damping_ratios: Vec::new(),
             domain_m: None,
             max_overlap_fraction: 0.5,
             sphere_orientation: true,
@@ -109,6 +114,22 @@ impl WorldBuilder {
             for b in &self.materials {
                 pair_params.push(PairParameters::combine(a, b));
             }
+        }
+        for &((a, b), zeta) in &self.pair_damping_ratios {
+            if a >= nm || b >= nm {
+                return Err(SolverError::Setup(format!(
+                    "damping ratio for material pair ({a}, {b}): no such material"
+                )));
+            }
+            let combined = pair_params[a * nm + b].damping_ratio;
+            if !(0.0..=combined).contains(&zeta) {
+                return Err(SolverError::Setup(format!(
+                    "damping ratio {zeta} for material pair ({a}, {b}): must be in [0, {combined}] \
+                     (the pair's combined ζ, which the critical time step allows for)"
+                )));
+            }
+            pair_params[a * nm + b].damping_ratio = zeta;
+            pair_params[b * nm + a].damping_ratio = zeta;
         }
         let mut laws: Vec<Law> = pair_params.iter().map(Law::default_for).collect();
         for &((a, b), law) in &self.laws {
@@ -322,15 +343,26 @@ impl World {
         Ok(())
     }
 
-    /// Number of spheres touching wall `wall` at the last step (what the servo's gain bound
-    /// needs; cheaper than a contact snapshot).
-    pub fn wall_contact_count(&self, wall: usize) -> usize {
+    /// The spheres touching wall `wall` at the last step, each with the pair constants of its
+    /// material and the wall's.
+    fn wall_touching(&self, wall: usize) -> impl Iterator<Item = (usize, PairParameters)> + '_ {
         let c = &self.contacts;
+        let wall_material = self.walls[wall].material as usize;
         c.wall_pairs
             .iter()
             .zip(&c.wall_out)
-            .filter(|((_, w), o)| o.active && *w as usize == wall)
-            .count()
+            .filter(move |(&(_, w), o)| o.active && w as usize == wall)
+            .map(move |(&(sphere, _), _)| {
+                let sphere = sphere as usize;
+                let m = self.spheres.material[sphere] as usize;
+                (sphere, self.pair_parameters(m, wall_material))
+            })
+    }
+
+    /// Number of spheres touching wall `wall` at the last step (what the servo's gain bound
+    /// needs; cheaper than a contact snapshot).
+    pub fn wall_contact_count(&self, wall: usize) -> usize {
+        self.wall_touching(wall).count()
     }
 
     /// Spheres touching wall `wall` at the last step, each counted by its pair's normal
@@ -339,16 +371,20 @@ impl World {
     /// plate servo's gain bound needs the stiffness on the plate, Σk_n, not the count: soft
     /// fines on a plate would otherwise slow it as much as ballast does.
     pub fn wall_contacts_by_stiffness(&self, wall: usize, reference_kn_n_m: f64) -> f64 {
-        let c = &self.contacts;
-        let wall_material = self.walls[wall].material as usize;
         // k/k is exactly 1 in floating point, and sums of ones are exact: one stiffness, the count
-        c.wall_pairs
-            .iter()
-            .zip(&c.wall_out)
-            .filter(|(&(_, w), o)| o.active && w as usize == wall)
-            .map(|(&(sphere, _), _)| {
-                let m = self.spheres.material[sphere as usize] as usize;
-                self.pair_parameters(m, wall_material).kn_n_m / reference_kn_n_m
+        self.wall_touching(wall)
+            .map(|(_, p)| p.kn_n_m / reference_kn_n_m)
+            .sum()
+    }
+
+    /// Sum of the normal dashpot coefficients 2ζ·√(m·k_n) of the spheres touching wall `wall`
+    /// at the last step, N·s/m (m the body's mass: a wall's is infinite). A dashpot answers a
+    /// wall's speed at once, so a servo's gain bound must count it beside the stiffness.
+    pub fn wall_dashpot_n_s_m(&self, wall: usize) -> f64 {
+        self.wall_touching(wall)
+            .map(|(sphere, p)| {
+                let m = self.bodies.mass[self.spheres.body[sphere] as usize];
+                2.0 * p.damping_ratio * (m * p.kn_n_m).sqrt()
             })
             .sum()
     }

@@ -156,3 +156,45 @@ fn oblique_impact_in_gross_sliding() {
     );
     assert!(imp.w_after.x.abs() < 1e-9 && imp.w_after.z.abs() < 1e-9);
 }
+
+/// A pair's damping ratio set apart from the combined max(ζ1, ζ2): the sphere bounces off the
+/// wall with the restitution of the pair's ζ, and a ζ above the combined one (which the
+/// critical time step allows for) or for a material that does not exist is refused by name.
+#[test]
+fn pair_damping_ratio_replaces_the_combined_one() {
+    let restitution = |pair: Option<f64>| {
+        let ball = material("glass", KN, KN, 0.5, 0.3);
+        let wall = material("steel", 4.0 * KN, 4.0 * KN, 0.5, 0.0);
+        let k = KN * 4.0 * KN / (5.0 * KN);
+        let t = std::f64::consts::PI * (sphere_mass(R, 2500.0) / k).sqrt();
+        let mut b = builder(vec![ball, wall], t / 2000.0);
+        b.bodies.push(sphere_at(
+            R,
+            0,
+            Vec3::new(0.0, 0.0, R + 1e-5),
+            Vec3::new(0.0, 0.0, -0.2),
+        ));
+        b.walls.push(plane(Vec3::zeros(), Vec3::z(), 1));
+        b.pair_damping_ratios = pair.map(|z| ((1, 0), z)).into_iter().collect();
+        let mut w = b.build().unwrap();
+        assert_eq!(w.pair_parameters(0, 1), w.pair_parameters(1, 0));
+        run(&mut w, false).v_after.z / 0.2
+    };
+    let e = |zeta: f64| (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+    assert!((restitution(None) - e(0.3)).abs() < 2e-3);
+    assert!((restitution(Some(0.1)) - e(0.1)).abs() < 2e-3);
+    assert!((restitution(Some(0.0)) - 1.0).abs() < 1e-3);
+
+    let refused = |pair: ((usize, usize), f64)| {
+        let mut b = builder(vec![material("glass", KN, KN, 0.5, 0.3)], 1e-6);
+        b.pair_damping_ratios = vec![pair];
+        b.build().unwrap_err().to_string()
+    };
+    let above = refused(((0, 0), 0.5));
+    assert!(
+        above.contains("(0, 0)") && above.contains("[0, 0.3]"),
+        "{above}"
+    );
+    assert!(refused(((0, 0), -0.1)).contains("must be in"));
+    assert!(refused(((0, 2), 0.1)).contains("no such material"));
+}
