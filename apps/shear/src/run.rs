@@ -61,6 +61,15 @@ pub struct RunArgs {
     /// test.local_damping; overrides test.shear_local_damping).
     #[arg(long, allow_negative_numbers = true)]
     pub shear_local_damping: Option<f64>,
+    /// Critical damping ratio ζ of the dashpots between particles, 0 ≤ ζ < 1 (overrides
+    /// ballast.damping_ratio; wall contacts keep walls.damping_ratio). Frame invariant, unlike
+    /// local damping: with --local-damping 0 the only damping besides friction.
+    #[arg(long, allow_negative_numbers = true)]
+    pub damping_ratio: Option<f64>,
+    /// Most steps of the consolidation (overrides test.consolidation_max_steps; it ends
+    /// earlier once the specimen is at rest).
+    #[arg(long)]
+    pub consolidation_max_steps: Option<u64>,
     /// Which half moves while shearing: `lower` (the laboratory test) or `upper` (the upper
     /// half and plate at −v: the same test in the lower half's frame; overrides
     /// test.moving_half).
@@ -171,6 +180,12 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if let Some(a) = args.shear_local_damping {
         scene.test.shear_local_damping = Some(a);
+    }
+    if let Some(z) = args.damping_ratio {
+        scene.ballast.damping_ratio = z;
+    }
+    if let Some(n) = args.consolidation_max_steps {
+        scene.test.consolidation_max_steps = Some(n);
     }
     if let Some(h) = &args.moving_half {
         scene.test.moving_half = match h.as_str() {
@@ -708,6 +723,7 @@ fn shear_loop(
         fines_rolling_friction: fines_material.map(|m| m.rolling_friction),
         ballast_friction: test.world.materials[0].friction,
         local_damping: test.world.local_damping,
+        damping_ratio: test.world.materials[0].damping_ratio,
         moving_half: test.moving_half.name().into(),
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
@@ -775,5 +791,20 @@ mod tests {
             (split.test.local_damping, split.test.shear_local_damping),
             (0.7, Some(0.0))
         );
+        assert_eq!(quick.ballast.damping_ratio, 0.0);
+        let dashpots = parse(&[
+            "--damping-ratio",
+            "0.3",
+            "--consolidation-max-steps",
+            "9000",
+        ]);
+        let dashpots = load_scene(&dashpots.unwrap().run).unwrap();
+        assert_eq!(dashpots.ballast.damping_ratio, 0.3);
+        assert_eq!(dashpots.walls.damping_ratio, 0.0);
+        assert_eq!(dashpots.test.consolidation_max_steps, Some(9000));
+        for bad in ["1", "-0.1"] {
+            let err = load_scene(&parse(&["--damping-ratio", bad]).unwrap().run).unwrap_err();
+            assert!(err.contains("damping_ratio"), "{bad}: {err}");
+        }
     }
 }

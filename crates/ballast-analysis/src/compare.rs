@@ -69,6 +69,8 @@ pub struct ComparedRun {
     pub inertial_number: Option<f64>,
     /// PFC local damping α of the test, from `summary.json`.
     pub local_damping: Option<f64>,
+    /// Critical damping ratio ζ of the dashpots between particles, from `summary.json`.
+    pub damping_ratio: Option<f64>,
     /// Which half of the box moved (`lower`, `upper`), from `summary.json`.
     pub moving_half: Option<String>,
     /// Mean σn of the curve, kPa.
@@ -89,7 +91,8 @@ pub struct ComparedRun {
 }
 
 impl ComparedRun {
-    /// The legend of its curves: the run, and its rate, step and local damping where known.
+    /// The legend of its curves: the run, and its rate, step, local damping and (when not 0)
+    /// dashpot ratio where known.
     pub fn label(&self) -> String {
         let mut parts = Vec::new();
         if let Some(v) = self.shear_velocity_m_s {
@@ -100,6 +103,9 @@ impl ComparedRun {
         }
         if let Some(a) = self.local_damping {
             parts.push(format!("α {a}"));
+        }
+        if let Some(z) = self.damping_ratio.filter(|&z| z > 0.0) {
+            parts.push(format!("ζ {z}"));
         }
         if self.moving_half.as_deref() == Some("upper") {
             parts.push("upper half moves".into());
@@ -197,6 +203,7 @@ pub fn compare_runs(runs: &[PathBuf], band_percent: f64) -> Result<Vec<ComparedR
             time_step_s: num("time_step_s"),
             inertial_number: num("inertial_number"),
             local_damping: num("local_damping"),
+            damping_ratio: num("damping_ratio"),
             moving_half: summary
                 .as_ref()
                 .and_then(|v| v.get("moving_half")?.as_str().map(str::to_string)),

@@ -509,16 +509,17 @@ pub fn analyze_compare(
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
     write_csv(
         &out.join("compare.csv"),
-        "run,shear_velocity_m_s,time_step_s,inertial_number,local_damping,peak_shear_stress_kpa,peak_difference_percent,max_dilation_percent,from_percent,to_percent,shear_stress_kpa,difference_percent",
+        "run,shear_velocity_m_s,time_step_s,inertial_number,local_damping,damping_ratio,peak_shear_stress_kpa,peak_difference_percent,max_dilation_percent,from_percent,to_percent,shear_stress_kpa,difference_percent",
         compared.iter().flat_map(|r| {
             r.bands.iter().map(move |b| {
                 format!(
-                    "{},{},{},{},{},{:.4},{:.3},{:.4},{},{},{:.4},{}",
+                    "{},{},{},{},{},{},{:.4},{:.3},{:.4},{},{},{:.4},{}",
                     r.run,
                     opt(r.shear_velocity_m_s),
                     opt(r.time_step_s),
                     opt(r.inertial_number),
                     r.local_damping.map_or(String::new(), |a| a.to_string()),
+                    r.damping_ratio.map_or(String::new(), |z| z.to_string()),
                     r.peak_shear_stress_kpa,
                     r.peak_difference_percent,
                     r.max_dilation_percent,

@@ -51,7 +51,7 @@ fn bands_and_peaks_are_compared_with_the_first_run() {
     write_run(&slow, 18.0, 40.0, 60.0, 0.25);
     std::fs::write(
         slow.join("summary.json"),
-        r#"{"shear_velocity_m_s": 0.1, "time_step_s": 9.8e-7, "inertial_number": 2.5e-3, "local_damping": 0.7, "moving_half": "upper"}"#,
+        r#"{"shear_velocity_m_s": 0.1, "time_step_s": 9.8e-7, "inertial_number": 2.5e-3, "local_damping": 0.7, "damping_ratio": 0.3, "moving_half": "upper"}"#,
     )
     .unwrap();
     let runs = compare_runs(&[fast.clone(), slow.clone()], 2.0).unwrap();
@@ -64,7 +64,7 @@ fn bands_and_peaks_are_compared_with_the_first_run() {
     assert_eq!(a.peak_difference_percent, 0.0);
     assert_eq!(
         b.label(),
-        "slow (0.1 m/s, Δt 9.80e-7 s, α 0.7, upper half moves)"
+        "slow (0.1 m/s, Δt 9.80e-7 s, α 0.7, ζ 0.3, upper half moves)"
     );
     assert_eq!(b.inertial_number, Some(2.5e-3));
     // Bands [0, 2) and [2, 4): the second holds the 3 % spike, one row of 20.
@@ -96,10 +96,10 @@ fn bands_and_peaks_are_compared_with_the_first_run() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 4);
     assert!(lines[0].ends_with("from_percent,to_percent,shear_stress_kpa,difference_percent"));
-    assert!(lines[1].starts_with("fast,,,,,"), "{}", lines[1]);
+    assert!(lines[1].starts_with("fast,,,,,,"), "{}", lines[1]);
     assert!(lines[1].ends_with(",0,2,20.0000,"), "{}", lines[1]);
     assert!(
-        lines[3].starts_with("slow,1e-1,9.8e-7,2.5e-3,"),
+        lines[3].starts_with("slow,1e-1,9.8e-7,2.5e-3,0.7,0.3,"),
         "{}",
         lines[3]
     );

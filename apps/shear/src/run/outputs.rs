@@ -107,6 +107,8 @@ pub struct Summary {
     pub ballast_friction: f64,
     /// PFC local damping α while shearing.
     pub local_damping: f64,
+    /// Critical damping ratio ζ of the dashpots between ballast particles.
+    pub damping_ratio: f64,
     /// Which half of the box moved: `lower` or `upper`.
     pub moving_half: String,
     /// Geogrid bonds broken during the test.
