@@ -24,7 +24,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run a lab test (direct shear); with no scene, the built-in quick test (40–70 s on 2 cores).
-    Run(run::RunArgs),
+    Run(Box<run::RunArgs>),
     /// Run a generic scene (spheres, clumps, walls) and write trace, wall forces and energy.
     Simulate(simulate::SimulateArgs),
     /// Continue a `simulate` or `run` from a checkpoint, bit-identical to the uninterrupted run.
@@ -57,7 +57,7 @@ fn main() {
         }
     };
     let result = pool.install(|| match cli.command {
-        Command::Run(a) => run::run(a),
+        Command::Run(a) => run::run(*a),
         Command::Simulate(a) => simulate::run(a),
         Command::Resume(a) => checkpoint::resume(a),
         Command::Bench(a) => bench::run(a),
