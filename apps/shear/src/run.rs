@@ -336,7 +336,7 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             }
             Ok(s.peak_shear_stress_kpa)
         };
-        let mut pairs = Vec::new();
+        let (mut pairs, mut bands) = (Vec::new(), Vec::new());
         for k in 0..args.realizations {
             let dir = match k {
                 0 => out.to_path_buf(),
@@ -354,12 +354,12 @@ pub fn run(args: RunArgs) -> Result<(), String> {
             eprintln!("half rate, on the same consolidated specimen:");
             let half_kpa = shear_realization(&slow, k, &dir.join("half_rate"))?;
             pairs.push(rate_check::Pair { full_kpa, half_kpa });
+            bands.push(rate_check::bands(
+                &dir.join("curve.csv"),
+                &dir.join("half_rate").join("curve.csv"),
+            )?);
         }
-        let first_bands = rate_check::bands(
-            &out.join("curve.csv"),
-            &out.join("half_rate").join("curve.csv"),
-        )?;
-        rate_check::report(out, scene.test.shear_velocity_m_s, &pairs, first_bands)?;
+        rate_check::report(out, scene.test.shear_velocity_m_s, &pairs, &bands)?;
     }
     if let (Some(n), Some(v)) = (summary.fines, summary.vci_percent) {
         println!("fines:    {n} in the voids, VCI {v:.2} %");

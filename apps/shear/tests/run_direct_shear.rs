@@ -199,6 +199,28 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
         .unwrap_or_else(|| panic!("no band line in {stdout}"));
     let printed = format!("0–2 % {:+.1} %", b["difference_percent"].as_f64().unwrap());
     assert!(line.ends_with(&printed), "{line} (expected … {printed})");
+    // The band averaged over both realizations at each rate: the second pair's band is read
+    // back from its curves.
+    let second_bands = ballast_analysis::compare_runs(
+        &[
+            out.join("realizations/1/half_rate"),
+            out.join("realizations/1"),
+        ],
+        2.0,
+    )
+    .unwrap();
+    let (u2, u1) = (
+        second_bands[0].bands[0].shear_stress_kpa,
+        second_bands[1].bands[0].shear_stress_kpa,
+    );
+    let mean = &rc["mean_bands"].as_array().unwrap()[0];
+    let (a1, a2) = (0.5 * (t1 + u1), 0.5 * (t2 + u2));
+    assert!((mean["shear_stress_kpa"].as_f64().unwrap() - a1).abs() < 1e-9);
+    assert!((mean["half_rate_shear_stress_kpa"].as_f64().unwrap() - a2).abs() < 1e-9);
+    assert!((mean["difference_percent"].as_f64().unwrap() - 100.0 * (a1 - a2) / a2).abs() < 1e-9);
+    assert!(stdout.lines().any(
+        |l| l.starts_with("rate check over 2 realizations, mean τ per 2 % of shear strain: 0–2 % ")
+    ));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -84,15 +84,69 @@ pub fn bands(full: &Path, half: &Path) -> Result<Vec<Value>, String> {
         .collect())
 }
 
+/// The band means of several realizations averaged at each rate, band by band (those every
+/// realization has), with the difference of the averages: a difference that holds in the
+/// average of every band is the rate's, one that wanders in sign is scatter.
+pub fn average_bands(per_realization: &[Vec<Value>]) -> Vec<Value> {
+    let Some(first) = per_realization.first() else {
+        return Vec::new();
+    };
+    let num = |b: &Value, key: &str| b[key].as_f64();
+    first
+        .iter()
+        .filter_map(|b| {
+            let from = num(b, "from_percent")?;
+            let (mut full, mut half) = (0.0, 0.0);
+            for bands in per_realization {
+                let x = bands
+                    .iter()
+                    .find(|x| num(x, "from_percent") == Some(from))?;
+                full += num(x, "shear_stress_kpa")?;
+                half += num(x, "half_rate_shear_stress_kpa")?;
+            }
+            let n = per_realization.len() as f64;
+            let (full, half) = (full / n, half / n);
+            Some(json!({
+                "from_percent": from,
+                "to_percent": num(b, "to_percent")?,
+                "shear_stress_kpa": full,
+                "half_rate_shear_stress_kpa": half,
+                "difference_percent": percent(full, half),
+            }))
+        })
+        .collect()
+}
+
+/// "0–2 % +1.0 %, …": the band differences of a `bands` record for the printed verdict.
+fn band_line(bands: &[Value]) -> String {
+    bands
+        .iter()
+        .map(|b| {
+            // Values of the JSON record: a `Value` prints all its digits whatever the
+            // format asks for, so take the numbers out first.
+            let num = |key: &str| b[key].as_f64().unwrap_or(f64::NAN);
+            format!(
+                "{:.0}–{:.0} % {:+.1} %",
+                num("from_percent"),
+                num("to_percent"),
+                num("difference_percent")
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Print the verdict and write `rate_check.json` in `out`: the first realization's peaks and
-/// bands (its runs are `out` and `out/half_rate`) and, with several, every pair and the means.
+/// bands (its runs are `out` and `out/half_rate`) and, with several, every pair, the means of
+/// the peaks and the averaged bands ([`average_bands`]).
 pub fn report(
     out: &Path,
     shear_velocity_m_s: f64,
     pairs: &[Pair],
-    first_bands: Vec<Value>,
+    bands_per_realization: &[Vec<Value>],
 ) -> Result<(), String> {
     let first = pairs[0];
+    let first_bands = bands_per_realization.first().cloned().unwrap_or_default();
     let diff = percent(first.full_kpa, first.half_kpa);
     println!(
         "rate check: peak {:.1} kPa at v = {shear_velocity_m_s} m/s, {:.1} kPa at half rate: {diff:+.1} % ({})",
@@ -102,21 +156,7 @@ pub fn report(
     );
     println!(
         "rate check, mean τ per {BAND_PERCENT} % of shear strain: {}",
-        first_bands
-            .iter()
-            .map(|b| {
-                // Values of the JSON record: a `Value` prints all its digits whatever the
-                // format asks for, so take the numbers out first.
-                let num = |key: &str| b[key].as_f64().unwrap_or(f64::NAN);
-                format!(
-                    "{:.0}–{:.0} % {:+.1} %",
-                    num("from_percent"),
-                    num("to_percent"),
-                    num("difference_percent")
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
+        band_line(&first_bands)
     );
     let mut j = json!({
         "shear_velocity_m_s": shear_velocity_m_s,
@@ -143,6 +183,13 @@ pub fn report(
                 })
             })
             .collect();
+        let mean_bands = average_bands(bands_per_realization);
+        println!(
+            "rate check over {} realizations, mean τ per {BAND_PERCENT} % of shear strain: {}",
+            pairs.len(),
+            band_line(&mean_bands)
+        );
+        j["mean_bands"] = json!(mean_bands);
         j["mean_peak_shear_stress_kpa"] = json!(m1);
         j["half_rate_mean_peak_shear_stress_kpa"] = json!(m2);
         j["mean_difference_percent"] = json!(d);
@@ -204,6 +251,32 @@ mod tests {
         // A single pair: the plain criterion.
         assert_eq!(verdict(2.9, 0.0), "within 3 %");
         assert_eq!(verdict(-3.1, 0.0), "NOT within 3 %");
+    }
+
+    #[test]
+    fn band_means_are_averaged_over_realizations_at_each_rate() {
+        let band = |from: f64, full: f64, half: f64| {
+            json!({"from_percent": from, "to_percent": from + 2.0, "shear_stress_kpa": full,
+                   "half_rate_shear_stress_kpa": half, "difference_percent": percent(full, half)})
+        };
+        // Two realizations that differ in sign in the first band; the second lacks band 4–6 %.
+        let per = [
+            vec![
+                band(0.0, 30.0, 20.0),
+                band(2.0, 50.0, 40.0),
+                band(4.0, 1.0, 1.0),
+            ],
+            vec![band(0.0, 10.0, 20.0), band(2.0, 70.0, 60.0)],
+        ];
+        let mean = average_bands(&per);
+        assert_eq!(mean.len(), 2);
+        assert_eq!(mean[0]["shear_stress_kpa"], 20.0);
+        assert_eq!(mean[0]["difference_percent"], 0.0);
+        assert_eq!(mean[1]["half_rate_shear_stress_kpa"], 50.0);
+        let d = mean[1]["difference_percent"].as_f64().unwrap();
+        assert!((d - 20.0).abs() < 1e-12, "{d}");
+        assert_eq!(band_line(&mean), "0–2 % +0.0 %, 2–4 % +20.0 %");
+        assert!(average_bands(&[]).is_empty());
     }
 
     #[test]
