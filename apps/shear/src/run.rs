@@ -70,6 +70,10 @@ pub struct RunArgs {
     /// earlier once the specimen is at rest).
     #[arg(long)]
     pub consolidation_max_steps: Option<u64>,
+    /// Plate speed below which the consolidation is at rest, m/s (overrides
+    /// test.consolidation_rest_speed_m_s; default 1 % of the shear velocity).
+    #[arg(long, allow_negative_numbers = true)]
+    pub consolidation_rest_speed: Option<f64>,
     /// Which half moves while shearing: `lower` (the laboratory test) or `upper` (the upper
     /// half and plate at −v: the same test in the lower half's frame; overrides
     /// test.moving_half).
@@ -186,6 +190,9 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if let Some(n) = args.consolidation_max_steps {
         scene.test.consolidation_max_steps = Some(n);
+    }
+    if let Some(v) = args.consolidation_rest_speed {
+        scene.test.consolidation_rest_speed_m_s = Some(v);
     }
     if let Some(h) = &args.moving_half {
         scene.test.moving_half = match h.as_str() {
@@ -802,6 +809,18 @@ mod tests {
         assert_eq!(dashpots.ballast.damping_ratio, 0.3);
         assert_eq!(dashpots.walls.damping_ratio, 0.0);
         assert_eq!(dashpots.test.consolidation_max_steps, Some(9000));
+        assert_eq!(quick.test.consolidation_rest_speed(), 0.01 * 0.2);
+        let rested = parse(&["--consolidation-rest-speed", "1e-6"]);
+        let rested = load_scene(&rested.unwrap().run).unwrap();
+        assert_eq!(rested.test.consolidation_rest_speed(), 1e-6);
+        for bad in ["0", "-0.001"] {
+            let args = parse(&["--consolidation-rest-speed", bad]).unwrap();
+            let err = load_scene(&args.run).unwrap_err();
+            assert!(
+                err.contains("test.consolidation_rest_speed_m_s"),
+                "{bad}: {err}"
+            );
+        }
         for bad in ["1", "-0.1"] {
             let err = load_scene(&parse(&["--damping-ratio", bad]).unwrap().run).unwrap_err();
             assert!(err.contains("damping_ratio"), "{bad}: {err}");

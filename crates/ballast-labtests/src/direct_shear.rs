@@ -49,6 +49,8 @@ pub struct DirectShearTest {
     pub consolidation_creep_m_s: f64,
     /// Which half moves while shearing.
     pub moving_half: MovingHalf,
+    /// Plate speed below which the consolidation is at rest, m/s.
+    pub rest_speed_m_s: f64,
     contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,
@@ -217,6 +219,7 @@ impl DirectShearTest {
             geogrid,
             consolidation_creep_m_s: 0.0,
             moving_half: t.moving_half,
+            rest_speed_m_s: t.consolidation_rest_speed(),
             contacts: PlateContacts::default(),
             upper_weight_n: 0.0,
             steps: 0,
@@ -296,7 +299,8 @@ impl DirectShearTest {
     }
 
     /// Consolidate under the servo until the specimen is in equilibrium under σn: for 1000
-    /// steps σn within 1 % of the target and the plate slower than 1 % of the shear velocity,
+    /// steps σn within 1 % of the target and the plate slower than `rest_speed_m_s` (default
+    /// 1 % of the shear velocity, `[test] consolidation_rest_speed_m_s`),
     /// and PFC's mean unbalanced-force ratio below 1 % (at most `max_steps`); with fines, also
     /// their mean speed below 1 % of the shear velocity (the ratio alone is ruled by the
     /// ballast's forces and passes while fines still fall through the voids). Fines placed
@@ -322,7 +326,7 @@ impl DirectShearTest {
         }
         self.split_fines_step()?;
         let target = self.servo.target_stress_pa;
-        let slow = 0.01 * self.shear_velocity_m_s;
+        let slow = self.rest_speed_m_s;
         let mut calm = 0;
         let max_steps = max_steps + n;
         // Plate heights at the last two multiples of 1000 steps: the creep window.
@@ -450,6 +454,7 @@ impl DirectShearTest {
             geogrid: self.geogrid.clone(),
             consolidation_creep_m_s: self.consolidation_creep_m_s,
             moving_half: self.moving_half,
+            rest_speed_m_s: self.rest_speed_m_s,
             contacts: self.contacts,
             upper_weight_n: self.upper_weight_n,
             steps: self.steps,
@@ -480,6 +485,7 @@ impl DirectShearTest {
             geogrid: s.geogrid,
             consolidation_creep_m_s: s.consolidation_creep_m_s,
             moving_half: s.moving_half,
+            rest_speed_m_s: s.rest_speed_m_s,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,
@@ -566,6 +572,7 @@ pub struct DirectShearSaved {
     geogrid: Option<GridInWorld>,
     consolidation_creep_m_s: f64,
     moving_half: MovingHalf,
+    rest_speed_m_s: f64,
     contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,

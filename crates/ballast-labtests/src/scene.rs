@@ -148,6 +148,12 @@ pub struct TestSection {
     /// not self-describing.)
     #[serde(default)]
     pub consolidation_max_steps: Option<u64>,
+    /// The consolidation is at rest once the plate is slower than this, m/s (default: 1 % of
+    /// `shear_velocity_m_s`). A rate check consolidates once, at the test's rate; a value
+    /// that does not scale with the rate lets it start from a fully rested specimen.
+    /// (Always serialized, as `consolidation_max_steps`.)
+    #[serde(default)]
+    pub consolidation_rest_speed_m_s: Option<f64>,
     /// Which half moves while shearing: `lower` (the laboratory test, default) or `upper`
     /// (the upper half and plate at −v). The same test in another frame; only local damping
     /// tells them apart (docs/direct-shear.md).
@@ -156,6 +162,13 @@ pub struct TestSection {
 }
 
 impl TestSection {
+    /// Plate speed below which the consolidation is at rest, m/s (default 1 % of the shear
+    /// velocity).
+    pub fn consolidation_rest_speed(&self) -> f64 {
+        self.consolidation_rest_speed_m_s
+            .unwrap_or(0.01 * self.shear_velocity_m_s)
+    }
+
     /// The consolidation's step cap for time step `dt_s` (default 0.06 s of steps).
     pub fn consolidation_cap(&self, dt_s: f64) -> u64 {
         step_cap(self.consolidation_max_steps, 0.06, dt_s)
@@ -293,6 +306,14 @@ impl DirectShearScene {
             return Err(format!(
                 "test.servo_integral_fraction must be in [0, 0.1] (got {})",
                 t.servo_integral_fraction
+            ));
+        }
+        if let Some(v) = t
+            .consolidation_rest_speed_m_s
+            .filter(|v| !(v.is_finite() && *v > 0.0))
+        {
+            return Err(format!(
+                "test.consolidation_rest_speed_m_s must be > 0 (got {v})"
             ));
         }
         for (name, cap) in [

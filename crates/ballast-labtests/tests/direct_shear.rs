@@ -155,6 +155,34 @@ fn consolidation_creep_is_the_plate_descent_over_its_last_steps() {
     assert!(long.state().shear_displacement_m > 0.0);
 }
 
+/// The rest criterion's plate speed: by default 1 % of the shear velocity; a far smaller one
+/// keeps the same specimen consolidating to the cap, and it ends slower.
+#[test]
+fn consolidation_rest_speed_sets_when_the_specimen_is_at_rest() {
+    let mut scene = small_scene();
+    assert_eq!(
+        scene.test.consolidation_rest_speed(),
+        0.01 * scene.test.shear_velocity_m_s
+    );
+    let mut never = |_: &str, _: f64| true;
+    let prep = prepare(&scene, &mut never).unwrap();
+    let mut default = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    let n = default.consolidate(40_000).unwrap();
+    assert!(n < 40_000, "{n}");
+    scene.test.consolidation_rest_speed_m_s = Some(1e-12);
+    let mut strict = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    assert_eq!(strict.rest_speed_m_s, 1e-12);
+    let cap = n + 3000;
+    assert_eq!(strict.consolidate(cap).unwrap(), cap);
+    // The same steps up to n, then 3000 more under σn: the specimen settles further.
+    assert!(
+        strict.plate_start_z_m <= default.plate_start_z_m,
+        "{} > {}",
+        strict.plate_start_z_m,
+        default.plate_start_z_m
+    );
+}
+
 fn parse_err(text: &str) -> String {
     DirectShearScene::parse(text, scenes_dir()).unwrap_err()
 }
@@ -177,6 +205,14 @@ fn bad_scene_fields_are_named() {
     assert!(e.contains("moving_half") && e.contains("upper"), "{e}");
     let e = parse_err(&q.replace("[test]\n", "[test]\nshear_local_damping = 1.5\n"));
     assert!(e.contains("test.shear_local_damping"), "{e}");
+    for bad in ["0.0", "-1e-3", "nan"] {
+        let field = format!("[test]\nconsolidation_rest_speed_m_s = {bad}\n");
+        let e = parse_err(&q.replace("[test]\n", &field));
+        assert!(
+            e.contains("test.consolidation_rest_speed_m_s"),
+            "{bad}: {e}"
+        );
+    }
     // The geogrid's clamps follow the lower half: the other frame is refused, named.
     let g = std::fs::read_to_string(scenes_dir().join("direct_shear_geogrid.toml")).unwrap();
     let e = parse_err(&g.replace("[test]\n", "[test]\nmoving_half = \"upper\"\n"));
