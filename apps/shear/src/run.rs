@@ -55,16 +55,16 @@ pub struct RunArgs {
     pub shear_velocity: Option<f64>,
     /// PFC local damping α of the test (consolidation and shearing), 0 ≤ α < 1 (overrides
     /// test.local_damping; the specimen's preparation keeps its own).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub local_damping: Option<f64>,
     /// PFC local damping α while shearing only (the consolidation keeps --local-damping or
     /// test.local_damping; overrides test.shear_local_damping).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub shear_local_damping: Option<f64>,
     /// Critical damping ratio ζ of the dashpots between particles, 0 ≤ ζ < 1 (overrides
     /// ballast.damping_ratio; wall contacts keep walls.damping_ratio). Frame invariant, unlike
     /// local damping: with --local-damping 0 the only damping besides friction.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub damping_ratio: Option<f64>,
     /// Most steps of the consolidation (overrides test.consolidation_max_steps; it ends
     /// earlier once the specimen is at rest).
@@ -72,7 +72,7 @@ pub struct RunArgs {
     pub consolidation_max_steps: Option<u64>,
     /// Plate speed below which the consolidation is at rest, m/s (overrides
     /// test.consolidation_rest_speed_m_s; default 1 % of the shear velocity).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub consolidation_rest_speed: Option<f64>,
     /// Which half moves while shearing: `lower` (the laboratory test) or `upper` (the upper
     /// half and plate at −v: the same test in the lower half's frame; overrides
@@ -112,20 +112,20 @@ pub struct RunArgs {
     pub fines_step_ratio: Option<u32>,
     /// With coal or clay fines: their rolling friction μ_r (PFC3D's rolling-resistance
     /// linear law; 0 by default, as in the seeds; overrides fouling.<preset>.rolling_friction).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fines_rolling_friction: Option<f64>,
     /// With coal or clay fines: their friction coefficient μ (against each other and, as
     /// min(μ_fines, μ_ballast), against the rock; overrides fouling.<preset>.friction).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fines_friction: Option<f64>,
     /// With coal or clay fines: their normal and shear stiffness kn = ks, N/m (the pair with
     /// the rock in series; overrides fouling.<preset>.kn_n_m and ks_n_m).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fines_stiffness: Option<f64>,
     /// With coal or clay fines: their work of adhesion w, J/m² (the `adhesive` law, DMT pull
     /// 2π·w·R̄ on every contact of a fine; 0 turns it off; overrides
     /// fouling.<preset>.adhesion_j_m2).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fines_adhesion: Option<f64>,
     /// With fines: also lower the ballast friction by VCI (seed 001's proposed method, the
     /// fines coating the rock; overrides fouling.coating).
@@ -813,7 +813,8 @@ mod tests {
         let rested = parse(&["--consolidation-rest-speed", "1e-6"]);
         let rested = load_scene(&rested.unwrap().run).unwrap();
         assert_eq!(rested.test.consolidation_rest_speed(), 1e-6);
-        for bad in ["0", "-0.001"] {
+        // "-1e-6" is a value, not a flag: refused by the scene check, naming the field.
+        for bad in ["0", "-0.001", "-1e-6"] {
             let args = parse(&["--consolidation-rest-speed", bad]).unwrap();
             let err = load_scene(&args.run).unwrap_err();
             assert!(

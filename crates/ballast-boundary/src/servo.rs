@@ -27,9 +27,10 @@ pub struct PlateContacts {
     pub dashpot_n_s_m: f64,
 }
 
+#[cfg(test)]
 impl PlateContacts {
     /// `count` contacts without dashpots.
-    pub fn elastic(count: usize) -> Self {
+    pub(crate) fn elastic(count: usize) -> Self {
         Self {
             count,
             dashpot_n_s_m: 0.0,
