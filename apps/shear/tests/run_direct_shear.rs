@@ -218,6 +218,10 @@ fn rate_check_shears_one_consolidated_specimen_at_two_rates() {
     assert!((mean["shear_stress_kpa"].as_f64().unwrap() - a1).abs() < 1e-9);
     assert!((mean["half_rate_shear_stress_kpa"].as_f64().unwrap() - a2).abs() < 1e-9);
     assert!((mean["difference_percent"].as_f64().unwrap() - 100.0 * (a1 - a2) / a2).abs() < 1e-9);
+    // Its standard error as the peaks': two samples at each rate, sample variance (x − y)²/2.
+    let var = |x: f64, y: f64| (x - y).powi(2) / 2.0;
+    let se = 100.0 * ((var(t1, u1) + var(t2, u2)) / 2.0).sqrt() / a2;
+    assert!((mean["standard_error_percent"].as_f64().unwrap() - se).abs() < 1e-9);
     assert!(stdout.lines().any(
         |l| l.starts_with("rate check over 2 realizations, mean τ per 2 % of shear strain: 0–2 % ")
     ));

@@ -85,8 +85,9 @@ pub fn bands(full: &Path, half: &Path) -> Result<Vec<Value>, String> {
 }
 
 /// The band means of several realizations averaged at each rate, band by band (those every
-/// realization has), with the difference of the averages: a difference that holds in the
-/// average of every band is the rate's, one that wanders in sign is scatter.
+/// realization has), with the difference of the averages and, with several realizations, its
+/// standard error (as for the peaks, [`compare`]): a difference that holds in every band and
+/// stands clear of its error is the rate's, one that wanders in sign is scatter.
 pub fn average_bands(per_realization: &[Vec<Value>]) -> Vec<Value> {
     let Some(first) = per_realization.first() else {
         return Vec::new();
@@ -96,23 +97,33 @@ pub fn average_bands(per_realization: &[Vec<Value>]) -> Vec<Value> {
         .iter()
         .filter_map(|b| {
             let from = num(b, "from_percent")?;
-            let (mut full, mut half) = (0.0, 0.0);
+            let (mut full, mut half) = (Vec::new(), Vec::new());
             for bands in per_realization {
                 let x = bands
                     .iter()
                     .find(|x| num(x, "from_percent") == Some(from))?;
-                full += num(x, "shear_stress_kpa")?;
-                half += num(x, "half_rate_shear_stress_kpa")?;
+                full.push(num(x, "shear_stress_kpa")?);
+                half.push(num(x, "half_rate_shear_stress_kpa")?);
             }
-            let n = per_realization.len() as f64;
-            let (full, half) = (full / n, half / n);
-            Some(json!({
+            let pairs: Vec<Pair> = full
+                .iter()
+                .zip(&half)
+                .map(|(&full_kpa, &half_kpa)| Pair { full_kpa, half_kpa })
+                .collect();
+            // The same estimate as for the peaks: a band difference within two standard errors
+            // of zero is not resolved by these realizations.
+            let (full, half, difference, se) = compare(&pairs);
+            let mut band = json!({
                 "from_percent": from,
                 "to_percent": num(b, "to_percent")?,
                 "shear_stress_kpa": full,
                 "half_rate_shear_stress_kpa": half,
-                "difference_percent": percent(full, half),
-            }))
+                "difference_percent": difference,
+            });
+            if pairs.len() > 1 {
+                band["standard_error_percent"] = json!(se);
+            }
+            Some(band)
         })
         .collect()
 }
@@ -125,8 +136,12 @@ fn band_line(bands: &[Value]) -> String {
             // Values of the JSON record: a `Value` prints all its digits whatever the
             // format asks for, so take the numbers out first.
             let num = |key: &str| b[key].as_f64().unwrap_or(f64::NAN);
+            let se = match b["standard_error_percent"].as_f64() {
+                Some(se) => format!(" ± {se:.1}"),
+                None => String::new(),
+            };
             format!(
-                "{:.0}–{:.0} % {:+.1} %",
+                "{:.0}–{:.0} % {:+.1}{se} %",
                 num("from_percent"),
                 num("to_percent"),
                 num("difference_percent")
@@ -275,7 +290,17 @@ mod tests {
         assert_eq!(mean[1]["half_rate_shear_stress_kpa"], 50.0);
         let d = mean[1]["difference_percent"].as_f64().unwrap();
         assert!((d - 20.0).abs() < 1e-12, "{d}");
-        assert_eq!(band_line(&mean), "0–2 % +0.0 %, 2–4 % +20.0 %");
+        // Each band's standard error as the peaks': sample variances 200 and 200 in 2–4 %.
+        let se = mean[1]["standard_error_percent"].as_f64().unwrap();
+        assert!((se - 100.0 * 200f64.sqrt() / 50.0).abs() < 1e-12, "{se}");
+        assert_eq!(
+            band_line(&mean),
+            "0–2 % +0.0 ± 50.0 %, 2–4 % +20.0 ± 28.3 %"
+        );
+        // One realization: no spread to estimate, and none printed.
+        let single = average_bands(&per[..1]);
+        assert!(single[0].get("standard_error_percent").is_none());
+        assert_eq!(band_line(&single[..1]), "0–2 % +50.0 %");
         assert!(average_bands(&[]).is_empty());
     }
 
