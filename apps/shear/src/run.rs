@@ -79,6 +79,10 @@ pub struct RunArgs {
     /// test.moving_half).
     #[arg(long, value_parser = ["lower", "upper"])]
     pub moving_half: Option<String>,
+    /// Shear displacement over which the moving half accelerates from rest to the shear
+    /// velocity, m (overrides test.shear_start_m; default 0, full speed from the first step).
+    #[arg(long, allow_hyphen_values = true)]
+    pub shear_start: Option<f64>,
     /// Smaller specimen with the same physics and gradation: half-size box, half the shear.
     #[arg(long)]
     pub quick: bool,
@@ -193,6 +197,9 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
     }
     if let Some(v) = args.consolidation_rest_speed {
         scene.test.consolidation_rest_speed_m_s = Some(v);
+    }
+    if let Some(d) = args.shear_start {
+        scene.test.shear_start_m = d;
     }
     if let Some(h) = &args.moving_half {
         scene.test.moving_half = match h.as_str() {
@@ -732,6 +739,7 @@ fn shear_loop(
         local_damping: test.world.local_damping,
         damping_ratio: test.world.materials[0].damping_ratio,
         moving_half: test.moving_half.name().into(),
+        shear_start_m: test.shear_start_m,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
     };
@@ -821,6 +829,14 @@ mod tests {
                 err.contains("test.consolidation_rest_speed_m_s"),
                 "{bad}: {err}"
             );
+        }
+        assert_eq!(quick.test.shear_start_m, 0.0);
+        let eased = load_scene(&parse(&["--shear-start", "0.001"]).unwrap().run).unwrap();
+        assert_eq!(eased.test.shear_start_m, 0.001);
+        // Negative, or not less than the quick test's 18.5 mm of shear: named.
+        for bad in ["-0.001", "0.0185"] {
+            let err = load_scene(&parse(&["--shear-start", bad]).unwrap().run).unwrap_err();
+            assert!(err.contains("test.shear_start_m"), "{bad}: {err}");
         }
         for bad in ["1", "-0.1"] {
             let err = load_scene(&parse(&["--damping-ratio", bad]).unwrap().run).unwrap_err();

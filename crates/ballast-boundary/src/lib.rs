@@ -8,6 +8,8 @@
 //! - [`ServoPlate`]: a PFC-style servo that sets the top plate's velocity from the stress
 //!   error, with the gain bounded from the plate's contact stiffness and dashpots
 //!   ([`servo_gain_bound`], [`PlateContacts`]).
+//! - [`shear_start_velocity_m_s`]: the moving half's velocity while it accelerates from rest
+//!   over a start displacement (a smooth start of shearing).
 //! - [`stress`]: the contact-area correction and the shear-plane stresses of
 //!   Indraratna et al. (seed 001, Eq. 2–6).
 //!
@@ -16,7 +18,9 @@
 
 mod servo;
 mod shear_box;
+mod shear_start;
 pub mod stress;
 
 pub use servo::{servo_gain_bound, PlateContacts, ServoPlate};
 pub use shear_box::{BoxForces, MovingHalf, ShearBox, ShearBoxWalls};
+pub use shear_start::shear_start_velocity_m_s;

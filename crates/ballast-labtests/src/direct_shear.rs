@@ -2,7 +2,9 @@
 //! velocity while the servo holds σn (seed 001, Eq. 2–6, on the contact area (L − δ)·B).
 
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
-use ballast_boundary::{MovingHalf, PlateContacts, ServoPlate, ShearBox, ShearBoxWalls};
+use ballast_boundary::{
+    shear_start_velocity_m_s, MovingHalf, PlateContacts, ServoPlate, ShearBox, ShearBoxWalls,
+};
 use ballast_core::{CurvePoint, Vec3};
 use ballast_solver::timestep::TimeStep;
 use ballast_solver::{World, WorldState};
@@ -51,6 +53,8 @@ pub struct DirectShearTest {
     pub moving_half: MovingHalf,
     /// Plate speed below which the consolidation is at rest, m/s.
     pub rest_speed_m_s: f64,
+    /// Shear displacement over which the moving half accelerates from rest, m (0: none).
+    pub shear_start_m: f64,
     contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,
@@ -220,6 +224,7 @@ impl DirectShearTest {
             consolidation_creep_m_s: 0.0,
             moving_half: t.moving_half,
             rest_speed_m_s: t.consolidation_rest_speed(),
+            shear_start_m: t.shear_start_m,
             contacts: PlateContacts::default(),
             upper_weight_n: 0.0,
             steps: 0,
@@ -273,15 +278,21 @@ impl DirectShearTest {
                 .pi_velocity_m_s(st.normal_stress_pa, area, self.contacts, self.world.dt_s);
         self.walls.set_plate_velocity(&mut self.world, v);
         let vx = if shearing {
-            self.shear_velocity_m_s
+            shear_start_velocity_m_s(
+                self.shear_velocity_m_s,
+                self.shear_start_m,
+                st.shear_displacement_m,
+                self.world.dt_s,
+            )
         } else {
             0.0
         };
         let (lower, upper) = self.moving_half.velocities_m_s(vx);
-        if upper != 0.0 && st.shear_displacement_m == 0.0 {
+        if upper != 0.0 && st.shear_displacement_m == 0.0 && self.shear_start_m == 0.0 {
             // The first step of shearing with the upper half moving: the specimen, at rest
             // in the lower half's frame until now, is seen from it, so every body gets the
-            // upper half's velocity too (the same test in that frame).
+            // upper half's velocity too (the same test in that frame). With a start
+            // displacement the halves start from rest in either frame: no jump to mirror.
             for k in 0..self.world.bodies.len() {
                 if !self.world.bodies.fixed[k] {
                     self.world.bodies.vel[k].x += upper;
@@ -420,9 +431,16 @@ impl DirectShearTest {
         Ok(())
     }
 
-    /// Steps needed to shear to `displacement_m`.
+    /// Steps needed to shear to `displacement_m`. Accelerating uniformly over a start
+    /// displacement δ_s takes as long as 2δ_s at full speed.
     pub fn steps_for(&self, displacement_m: f64) -> u64 {
-        (displacement_m / (self.shear_velocity_m_s * self.world.dt_s)).ceil() as u64
+        let (v, start) = (self.shear_velocity_m_s, self.shear_start_m);
+        let time_s = if displacement_m <= start {
+            2.0 * (displacement_m * start).sqrt() / v
+        } else {
+            (displacement_m + start) / v
+        };
+        (time_s / self.world.dt_s).ceil() as u64
     }
 
     /// Inertial number of the test at its target σn.
@@ -455,6 +473,7 @@ impl DirectShearTest {
             consolidation_creep_m_s: self.consolidation_creep_m_s,
             moving_half: self.moving_half,
             rest_speed_m_s: self.rest_speed_m_s,
+            shear_start_m: self.shear_start_m,
             contacts: self.contacts,
             upper_weight_n: self.upper_weight_n,
             steps: self.steps,
@@ -486,6 +505,7 @@ impl DirectShearTest {
             consolidation_creep_m_s: s.consolidation_creep_m_s,
             moving_half: s.moving_half,
             rest_speed_m_s: s.rest_speed_m_s,
+            shear_start_m: s.shear_start_m,
             contacts: s.contacts,
             upper_weight_n: s.upper_weight_n,
             steps: s.steps,
@@ -573,6 +593,7 @@ pub struct DirectShearSaved {
     consolidation_creep_m_s: f64,
     moving_half: MovingHalf,
     rest_speed_m_s: f64,
+    shear_start_m: f64,
     contacts: PlateContacts,
     upper_weight_n: f64,
     steps: u64,

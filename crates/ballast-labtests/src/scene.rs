@@ -159,6 +159,12 @@ pub struct TestSection {
     /// tells them apart (docs/direct-shear.md).
     #[serde(default)]
     pub moving_half: MovingHalf,
+    /// Shear displacement over which the moving half accelerates uniformly from rest to the
+    /// shear velocity, m (default 0: at full speed from the first step). A half started at
+    /// full speed in one step sends a compression wave of about ρ·c·v into the specimen
+    /// (`ballast_boundary::shear_start_velocity_m_s`).
+    #[serde(default)]
+    pub shear_start_m: f64,
 }
 
 impl TestSection {
@@ -306,6 +312,15 @@ impl DirectShearScene {
             return Err(format!(
                 "test.servo_integral_fraction must be in [0, 0.1] (got {})",
                 t.servo_integral_fraction
+            ));
+        }
+        if !(t.shear_start_m.is_finite()
+            && t.shear_start_m >= 0.0
+            && t.shear_start_m < t.shear_displacement_m)
+        {
+            return Err(format!(
+                "test.shear_start_m must be ≥ 0 and less than test.shear_displacement_m = {} m (got {})",
+                t.shear_displacement_m, t.shear_start_m
             ));
         }
         if let Some(v) = t

@@ -205,6 +205,11 @@ fn bad_scene_fields_are_named() {
     assert!(e.contains("moving_half") && e.contains("upper"), "{e}");
     let e = parse_err(&q.replace("[test]\n", "[test]\nshear_local_damping = 1.5\n"));
     assert!(e.contains("test.shear_local_damping"), "{e}");
+    for bad in ["-1e-3", "nan", "0.0185"] {
+        let field = format!("[test]\nshear_start_m = {bad}\n");
+        let e = parse_err(&q.replace("[test]\n", &field));
+        assert!(e.contains("test.shear_start_m"), "{bad}: {e}");
+    }
     for bad in ["0.0", "-1e-3", "nan"] {
         let field = format!("[test]\nconsolidation_rest_speed_m_s = {bad}\n");
         let e = parse_err(&q.replace("[test]\n", &field));
@@ -266,4 +271,60 @@ fn both_scenes_parse() {
     for f in ["direct_shear_fresh.toml", "direct_shear_quick.toml"] {
         DirectShearScene::from_file(&scenes_dir().join(f)).unwrap();
     }
+}
+
+/// Largest x force of the bodies on the lower half's walls over the steps that shear `test`
+/// to `until_m`, N.
+fn largest_lower_wall_force_n(test: &mut DirectShearTest, until_m: f64) -> f64 {
+    let mut largest = 0.0f64;
+    while test.state().shear_displacement_m < until_m {
+        test.step(true).unwrap();
+        let walls = &test.world.walls;
+        let f: f64 = test
+            .walls
+            .lower
+            .iter()
+            .map(|&k| walls[k].force_n.x.abs())
+            .sum();
+        largest = largest.max(f);
+    }
+    largest
+}
+
+/// A lower half set moving at full speed in one step hits the specimen: a compression wave of
+/// about ρ·c·v, here twice the force that the same first 0.25 mm of shear builds when the half
+/// accelerates over 1 mm (measured 1501 N against 754 N, 472 N at rest). With the start, the
+/// half moves at a·Δt in the first step, a = v²/(2δ_s), and `steps_for` still shears to the
+/// end (accelerating over δ_s takes as long as 2δ_s at full speed).
+#[test]
+fn a_start_displacement_spares_the_specimen_the_start_shock() {
+    let scene = small_scene();
+    let mut never = |_: &str, _: f64| true;
+    let prep = prepare(&scene, &mut never).unwrap();
+    let mut base = DirectShearTest::new(&scene, &prep.specimen).unwrap();
+    base.consolidate(20_000).unwrap();
+    let v = scene.test.shear_velocity_m_s;
+    let sudden = largest_lower_wall_force_n(&mut base.copy(), 2.5e-4);
+    let mut smooth = base.copy();
+    smooth.shear_start_m = 1e-3;
+    smooth.step(true).unwrap();
+    let a = v * v / (2.0 * 1e-3);
+    let first = smooth.world.walls[smooth.walls.lower[0]].velocity_m_s.x;
+    assert!((first - a * smooth.world.dt_s).abs() < 1e-12 * v, "{first}");
+    let eased = largest_lower_wall_force_n(&mut smooth, 2.5e-4);
+    assert!(
+        sudden > 1.5 * eased,
+        "sudden start {sudden} N, over 1 mm {eased} N"
+    );
+    // The whole shear, start included, in `steps_for` steps: full speed once past δ_s.
+    let mut whole = base.copy();
+    whole.shear_start_m = 1e-3;
+    let total = whole.steps_for(scene.test.shear_displacement_m);
+    for _ in 0..total {
+        whole.step(true).unwrap();
+    }
+    let end = whole.state().shear_displacement_m;
+    let d = scene.test.shear_displacement_m;
+    assert!(end >= d && end < d + v * whole.world.dt_s * 1.001, "{end}");
+    assert_eq!(whole.world.walls[whole.walls.lower[0]].velocity_m_s.x, v);
 }

@@ -111,6 +111,8 @@ pub struct Summary {
     pub damping_ratio: f64,
     /// Which half of the box moved: `lower` or `upper`.
     pub moving_half: String,
+    /// Shear displacement over which the moving half accelerated from rest, m.
+    pub shear_start_m: f64,
     /// Geogrid bonds broken during the test.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub broken_bonds: Option<u64>,
