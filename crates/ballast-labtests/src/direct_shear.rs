@@ -434,13 +434,15 @@ impl DirectShearTest {
     /// Steps needed to shear to `displacement_m`. Accelerating uniformly over a start
     /// displacement δ_s takes as long as 2δ_s at full speed.
     pub fn steps_for(&self, displacement_m: f64) -> u64 {
-        let (v, start) = (self.shear_velocity_m_s, self.shear_start_m);
-        let time_s = if displacement_m <= start {
-            2.0 * (displacement_m * start).sqrt() / v
+        let start = self.shear_start_m;
+        // The distance that takes as long at full speed (without a start, the displacement
+        // itself, so the step count is the same expression as before to the bit).
+        let at_full_speed_m = if displacement_m <= start {
+            2.0 * (displacement_m * start).sqrt()
         } else {
-            (displacement_m + start) / v
+            displacement_m + start
         };
-        (time_s / self.world.dt_s).ceil() as u64
+        (at_full_speed_m / (self.shear_velocity_m_s * self.world.dt_s)).ceil() as u64
     }
 
     /// Inertial number of the test at its target σn.
