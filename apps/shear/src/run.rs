@@ -794,12 +794,6 @@ mod tests {
         assert_eq!(quick.test.local_damping, 0.7);
         let light = load_scene(&parse(&["--local-damping", "0.1"]).unwrap().run).unwrap();
         assert_eq!(light.test.local_damping, 0.1);
-        for bad in ["1", "-0.2"] {
-            let err = load_scene(&parse(&["--local-damping", bad]).unwrap().run).unwrap_err();
-            assert!(err.contains("test.local_damping"), "{bad}: {err}");
-            let err = load_scene(&parse(&["--shear-local-damping", bad]).unwrap().run).unwrap_err();
-            assert!(err.contains("test.shear_local_damping"), "{bad}: {err}");
-        }
         assert_eq!(quick.test.shear_local_damping, None);
         let split = load_scene(&parse(&["--shear-local-damping", "0"]).unwrap().run).unwrap();
         assert_eq!(
@@ -821,26 +815,30 @@ mod tests {
         let rested = parse(&["--consolidation-rest-speed", "1e-6"]);
         let rested = load_scene(&rested.unwrap().run).unwrap();
         assert_eq!(rested.test.consolidation_rest_speed(), 1e-6);
-        // "-1e-6" is a value, not a flag: refused by the scene check, naming the field.
-        for bad in ["0", "-0.001", "-1e-6"] {
-            let args = parse(&["--consolidation-rest-speed", bad]).unwrap();
-            let err = load_scene(&args.run).unwrap_err();
-            assert!(
-                err.contains("test.consolidation_rest_speed_m_s"),
-                "{bad}: {err}"
-            );
-        }
         assert_eq!(quick.test.shear_start_m, 0.0);
         let eased = load_scene(&parse(&["--shear-start", "0.001"]).unwrap().run).unwrap();
         assert_eq!(eased.test.shear_start_m, 0.001);
-        // Negative, or not less than the quick test's 18.5 mm of shear: named.
-        for bad in ["-0.001", "0.0185"] {
-            let err = load_scene(&parse(&["--shear-start", bad]).unwrap().run).unwrap_err();
-            assert!(err.contains("test.shear_start_m"), "{bad}: {err}");
-        }
-        for bad in ["1", "-0.1"] {
-            let err = load_scene(&parse(&["--damping-ratio", bad]).unwrap().run).unwrap_err();
-            assert!(err.contains("damping_ratio"), "{bad}: {err}");
+        // Bad values reach the scene check, which names the field ("-1e-6" is a value, not a
+        // flag; a start must be less than the quick test's 18.5 mm of shear).
+        for (flag, bad, field) in [
+            ("--local-damping", &["1", "-0.2"][..], "test.local_damping"),
+            (
+                "--shear-local-damping",
+                &["1", "-0.2"],
+                "test.shear_local_damping",
+            ),
+            (
+                "--consolidation-rest-speed",
+                &["0", "-0.001", "-1e-6"],
+                "test.consolidation_rest_speed_m_s",
+            ),
+            ("--shear-start", &["-0.001", "0.0185"], "test.shear_start_m"),
+            ("--damping-ratio", &["1", "-0.1"], "damping_ratio"),
+        ] {
+            for &bad in bad {
+                let err = load_scene(&parse(&[flag, bad]).unwrap().run).unwrap_err();
+                assert!(err.contains(field), "{flag} {bad}: {err}");
+            }
         }
     }
 }

@@ -26,11 +26,16 @@ fn small_scene() -> DirectShearScene {
     DirectShearScene::parse(&text, scenes_dir()).unwrap()
 }
 
+/// The scene's specimen, prepared without progress output.
+fn prepared(scene: &DirectShearScene) -> ballast_labtests::Preparation {
+    let mut never = |_: &str, _: f64| true;
+    prepare(scene, &mut never).unwrap()
+}
+
 #[test]
 fn servo_holds_normal_stress_after_the_first_millimetre() {
     let scene = small_scene();
-    let mut never = |_: &str, _: f64| true;
-    let prep = prepare(&scene, &mut never).unwrap();
+    let prep = prepared(&scene);
     assert!(prep.specimen.porosity > 0.3 && prep.specimen.porosity < 0.6);
     let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
     let steps = test.consolidate(40_000).unwrap();
@@ -95,8 +100,7 @@ fn servo_holds_normal_stress_with_contact_dashpots() {
     let mut scene = small_scene();
     scene.ballast.damping_ratio = 0.3;
     scene.test.local_damping = 0.0;
-    let mut never = |_: &str, _: f64| true;
-    let prep = prepare(&scene, &mut never).unwrap();
+    let prep = prepared(&scene);
     for (walls_zeta, tolerance) in [(0.0, 0.02), (0.3, 0.10)] {
         scene.walls.damping_ratio = walls_zeta;
         let mut test = DirectShearTest::new(&scene, &prep.specimen).unwrap();
@@ -117,8 +121,7 @@ fn servo_holds_normal_stress_with_contact_dashpots() {
 #[test]
 fn consolidation_creep_is_the_plate_descent_over_its_last_steps() {
     let scene = small_scene();
-    let mut never = |_: &str, _: f64| true;
-    let prep = prepare(&scene, &mut never).unwrap();
+    let prep = prepared(&scene);
     // Two runs of the same consolidation, stopped at 1000 and 2500 steps (long before rest:
     // the criterion needs 1000 calm steps after the servo has caught the target). The window
     // of the longer one starts at step 1000, where the shorter one ended: the creep is the
@@ -164,8 +167,7 @@ fn consolidation_rest_speed_sets_when_the_specimen_is_at_rest() {
         scene.test.consolidation_rest_speed(),
         0.01 * scene.test.shear_velocity_m_s
     );
-    let mut never = |_: &str, _: f64| true;
-    let prep = prepare(&scene, &mut never).unwrap();
+    let prep = prepared(&scene);
     let mut default = DirectShearTest::new(&scene, &prep.specimen).unwrap();
     let n = default.consolidate(40_000).unwrap();
     assert!(n < 40_000, "{n}");
@@ -299,8 +301,7 @@ fn largest_lower_wall_force_n(test: &mut DirectShearTest, until_m: f64) -> f64 {
 #[test]
 fn a_start_displacement_spares_the_specimen_the_start_shock() {
     let scene = small_scene();
-    let mut never = |_: &str, _: f64| true;
-    let prep = prepare(&scene, &mut never).unwrap();
+    let prep = prepared(&scene);
     let mut base = DirectShearTest::new(&scene, &prep.specimen).unwrap();
     base.consolidate(20_000).unwrap();
     let v = scene.test.shear_velocity_m_s;
