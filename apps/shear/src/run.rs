@@ -20,7 +20,7 @@ mod rate_check;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use ballast_boundary::MovingHalf;
+use ballast_boundary::{DampingFrame, MovingHalf};
 use ballast_core::curve::write_curve_csv;
 use ballast_core::units::parse_pressure_pa;
 use ballast_core::CurvePoint;
@@ -79,6 +79,11 @@ pub struct RunArgs {
     /// test.moving_half).
     #[arg(long, value_parser = ["lower", "upper"])]
     pub moving_half: Option<String>,
+    /// What local damping damps against while shearing: `world` (PFC3D) or `box-halves`
+    /// (each particle's velocity relative to the half of the box holding it; overrides
+    /// test.local_damping_frame).
+    #[arg(long, value_parser = ["world", "box-halves"])]
+    pub local_damping_frame: Option<String>,
     /// Shear displacement over which the moving half accelerates from rest to the shear
     /// velocity, m (overrides test.shear_start_m; default 0, full speed from the first step).
     #[arg(long, allow_hyphen_values = true)]
@@ -205,6 +210,12 @@ fn load_scene(args: &RunArgs) -> Result<DirectShearScene, String> {
         scene.test.moving_half = match h.as_str() {
             "upper" => MovingHalf::Upper,
             _ => MovingHalf::Lower,
+        };
+    }
+    if let Some(f) = &args.local_damping_frame {
+        scene.test.local_damping_frame = match f.as_str() {
+            "box-halves" => DampingFrame::BoxHalves,
+            _ => DampingFrame::World,
         };
     }
     if args.spheres {
@@ -739,6 +750,7 @@ fn shear_loop(
         local_damping: test.world.local_damping,
         damping_ratio: test.world.materials[0].damping_ratio,
         moving_half: test.moving_half.name().into(),
+        local_damping_frame: test.damping_frame.name().into(),
         shear_start_m: test.shear_start_m,
         broken_bonds: test.geogrid.as_ref().map(|_| test.world.broken_bonds()),
         geogrid_max_strain_percent: pr.geogrid_max_strain_percent,
@@ -818,6 +830,17 @@ mod tests {
         assert_eq!(quick.test.shear_start_m, 0.0);
         let eased = load_scene(&parse(&["--shear-start", "0.001"]).unwrap().run).unwrap();
         assert_eq!(eased.test.shear_start_m, 0.001);
+        assert_eq!(
+            quick.test.local_damping_frame,
+            ballast_boundary::DampingFrame::World
+        );
+        let halves = parse(&["--local-damping-frame", "box-halves"]).unwrap();
+        let halves = load_scene(&halves.run).unwrap();
+        assert_eq!(
+            halves.test.local_damping_frame,
+            ballast_boundary::DampingFrame::BoxHalves
+        );
+        assert!(parse(&["--local-damping-frame", "halves"]).is_err());
         // Bad values reach the scene check, which names the field ("-1e-6" is a value, not a
         // flag; a start must be less than the quick test's 18.5 mm of shear).
         for (flag, bad, field) in [

@@ -20,9 +20,10 @@ fn mean_x_m(state: &Path) -> f64 {
     xs.iter().sum::<f64>() / xs.len() as f64
 }
 
-#[test]
-fn the_upper_frame_gives_the_lower_frame_curve_without_local_damping() {
-    let (dir, scene) = common::small_scene("moving_half_test");
+/// The small specimen prepared once in `dir`, sheared in both frames with `extra` arguments;
+/// returns the (lower, upper) run directories.
+fn both_frames(name: &str, extra: &[&str]) -> (std::path::PathBuf, std::path::PathBuf) {
+    let (dir, scene) = common::small_scene(name);
     let scene = scene.to_str().unwrap();
     let prepared = dir.join("prepared");
     let (ok, _, err) = common::shear(&["run", scene, "--out", prepared.to_str().unwrap()]);
@@ -30,22 +31,78 @@ fn the_upper_frame_gives_the_lower_frame_curve_without_local_damping() {
     let specimen = prepared.join("specimen.json");
     let run = |half: &str| {
         let out = dir.join(half);
-        let (ok, _, err) = common::shear(&[
+        let mut args = vec![
             "run",
             scene,
             "--specimen",
             specimen.to_str().unwrap(),
-            "--local-damping",
-            "0",
+            "--moving-half",
+            half,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let (ok, _, err) = common::shear(&args);
+        assert!(ok, "{half}: {err}");
+        out
+    };
+    (run("lower"), run("upper"))
+}
+
+/// Largest |τ_upper − τ_lower| over the rows up to 0.2 mm, relative to σn.
+fn early_shear_gap(lower: &Path, upper: &Path) -> f64 {
+    let a = read_curve_csv(&lower.join("curve.csv")).unwrap();
+    let b = read_curve_csv(&upper.join("curve.csv")).unwrap();
+    a.iter()
+        .zip(&b)
+        .filter(|(p, _)| p.shear_displacement_mm <= 0.2)
+        .map(|(p, q)| (p.shear_stress_kpa - q.shear_stress_kpa).abs() / p.normal_stress_kpa)
+        .fold(0.0, f64::max)
+}
+
+/// Local damping measured against the half of the box that holds each particle is the same
+/// damping in both frames: over the first 0.2 mm the curves agree, where world-frame damping
+/// (PFC3D's) puts the drag of the moving half on different walls and they part at once.
+/// Measured on this specimen: box halves 0 (the rows agree to every printed digit), world
+/// frame 0.64 of σn. Later the box-halves curves part too, as realizations do: the frames'
+/// positions differ by a shift whose round-off can turn the sign of a spin near zero, and
+/// PFC's damping jumps with that sign.
+#[test]
+fn damping_against_the_box_halves_is_the_same_in_both_frames() {
+    let (lower, upper) = both_frames(
+        "moving_half_damped_test",
+        &["--local-damping-frame", "box-halves"],
+    );
+    assert_eq!(common::summary(&lower)["local_damping_frame"], "box-halves");
+    assert_eq!(common::summary(&lower)["local_damping"], 0.7);
+    let halves = early_shear_gap(&lower, &upper);
+    let dir = lower.parent().unwrap();
+    let world = |half: &str| {
+        let out = dir.join(format!("world_{half}"));
+        let (ok, _, err) = common::shear(&[
+            "run",
+            dir.join("small.toml").to_str().unwrap(),
+            "--specimen",
+            dir.join("prepared/specimen.json").to_str().unwrap(),
             "--moving-half",
             half,
             "--out",
             out.to_str().unwrap(),
         ]);
-        assert!(ok, "{half}: {err}");
+        assert!(ok, "{err}");
         out
     };
-    let (lower, upper) = (run("lower"), run("upper"));
+    let world_gap = early_shear_gap(&world("lower"), &world("upper"));
+    assert!(halves < 1e-4, "box halves: τ parts by {halves} of σn");
+    assert!(
+        world_gap > 0.05,
+        "world frame: τ parts by {world_gap} of σn"
+    );
+}
+
+#[test]
+fn the_upper_frame_gives_the_lower_frame_curve_without_local_damping() {
+    let (lower, upper) = both_frames("moving_half_test", &["--local-damping", "0"]);
     assert_eq!(common::summary(&upper)["moving_half"], "upper");
     assert_eq!(common::summary(&lower)["moving_half"], "lower");
     let a = read_curve_csv(&lower.join("curve.csv")).unwrap();

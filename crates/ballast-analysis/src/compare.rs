@@ -73,6 +73,8 @@ pub struct ComparedRun {
     pub damping_ratio: Option<f64>,
     /// Which half of the box moved (`lower`, `upper`), from `summary.json`.
     pub moving_half: Option<String>,
+    /// What local damping damped against (`world`, `box-halves`), from `summary.json`.
+    pub local_damping_frame: Option<String>,
     /// Mean σn of the curve, kPa.
     pub normal_stress_kpa: f64,
     /// Largest τ of the curve, kPa.
@@ -102,7 +104,11 @@ impl ComparedRun {
             parts.push(format!("Δt {dt:.2e} s"));
         }
         if let Some(a) = self.local_damping {
-            parts.push(format!("α {a}"));
+            if self.local_damping_frame.as_deref() == Some("box-halves") {
+                parts.push(format!("α {a} against the box halves"));
+            } else {
+                parts.push(format!("α {a}"));
+            }
         }
         if let Some(z) = self.damping_ratio.filter(|&z| z > 0.0) {
             parts.push(format!("ζ {z}"));
@@ -175,6 +181,7 @@ pub fn compare_runs(runs: &[PathBuf], band_percent: f64) -> Result<Vec<ComparedR
     for run in runs {
         let (name, curve, summary) = read_one(run)?;
         let num = |key: &str| summary.as_ref()?.get(key)?.as_f64();
+        let text = |key: &str| Some(summary.as_ref()?.get(key)?.as_str()?.to_string());
         let peak = curve.iter().copied().fold(curve[0], |best, c| {
             if c.shear_stress_kpa > best.shear_stress_kpa {
                 c
@@ -204,9 +211,8 @@ pub fn compare_runs(runs: &[PathBuf], band_percent: f64) -> Result<Vec<ComparedR
             inertial_number: num("inertial_number"),
             local_damping: num("local_damping"),
             damping_ratio: num("damping_ratio"),
-            moving_half: summary
-                .as_ref()
-                .and_then(|v| v.get("moving_half")?.as_str().map(str::to_string)),
+            moving_half: text("moving_half"),
+            local_damping_frame: text("local_damping_frame"),
             normal_stress_kpa: curve.iter().map(|c| c.normal_stress_kpa).sum::<f64>()
                 / curve.len() as f64,
             peak_shear_stress_kpa: peak.shear_stress_kpa,

@@ -51,7 +51,7 @@ fn bands_and_peaks_are_compared_with_the_first_run() {
     write_run(&slow, 18.0, 40.0, 60.0, 0.25);
     std::fs::write(
         slow.join("summary.json"),
-        r#"{"shear_velocity_m_s": 0.1, "time_step_s": 9.8e-7, "inertial_number": 2.5e-3, "local_damping": 0.7, "damping_ratio": 0.3, "moving_half": "upper"}"#,
+        r#"{"shear_velocity_m_s": 0.1, "time_step_s": 9.8e-7, "inertial_number": 2.5e-3, "local_damping": 0.7, "damping_ratio": 0.3, "moving_half": "upper", "local_damping_frame": "box-halves"}"#,
     )
     .unwrap();
     let runs = compare_runs(&[fast.clone(), slow.clone()], 2.0).unwrap();
@@ -64,7 +64,7 @@ fn bands_and_peaks_are_compared_with_the_first_run() {
     assert_eq!(a.peak_difference_percent, 0.0);
     assert_eq!(
         b.label(),
-        "slow (0.1 m/s, Δt 9.80e-7 s, α 0.7, ζ 0.3, upper half moves)"
+        "slow (0.1 m/s, Δt 9.80e-7 s, α 0.7 against the box halves, ζ 0.3, upper half moves)"
     );
     assert_eq!(b.inertial_number, Some(2.5e-3));
     // Bands [0, 2) and [2, 4): the second holds the 3 % spike, one row of 20.

@@ -294,18 +294,24 @@ impl ShearBoxWalls {
     }
 }
 
+/// The full-size box of seed 001 (300 × 300 × 200 mm, sheared 37 mm), for tests.
+#[cfg(test)]
+pub(crate) fn seed_001_box() -> ShearBox {
+    ShearBox {
+        length_m: 0.3,
+        width_m: 0.3,
+        height_m: 0.2,
+        max_shear_m: 0.037,
+        headroom_m: 0.1,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     #[test]
     fn walls_enclose_the_box() {
-        let bx = ShearBox {
-            length_m: 0.3,
-            width_m: 0.3,
-            height_m: 0.2,
-            max_shear_m: 0.037,
-            headroom_m: 0.1,
-        };
+        let bx = seed_001_box();
         bx.validate().unwrap();
         let (w, idx) = bx.walls(0, 0, 0.25);
         assert_eq!(w.len(), 12);

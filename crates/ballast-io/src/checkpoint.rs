@@ -24,7 +24,7 @@ use serde::Serialize;
 /// First bytes of every checkpoint.
 pub const CHECKPOINT_MAGIC: [u8; 12] = *b"BALLASTCKPT\0";
 /// Version of the file layout and encoding; bumped on any incompatible change.
-pub const CHECKPOINT_FORMAT_VERSION: u32 = 7;
+pub const CHECKPOINT_FORMAT_VERSION: u32 = 8;
 /// The ballast version written into (and required of) checkpoints.
 pub const BALLAST_VERSION: &str = env!("CARGO_PKG_VERSION");
 

@@ -3,7 +3,8 @@
 
 use ballast_boundary::stress::{contact_area_m2, normal_force_n};
 use ballast_boundary::{
-    shear_start_velocity_m_s, MovingHalf, PlateContacts, ServoPlate, ShearBox, ShearBoxWalls,
+    shear_start_velocity_m_s, DampingFrame, MovingHalf, PlateContacts, ServoPlate, ShearBox,
+    ShearBoxWalls,
 };
 use ballast_core::{CurvePoint, Vec3};
 use ballast_solver::timestep::TimeStep;
@@ -51,6 +52,8 @@ pub struct DirectShearTest {
     pub consolidation_creep_m_s: f64,
     /// Which half moves while shearing.
     pub moving_half: MovingHalf,
+    /// What local damping damps against while shearing.
+    pub damping_frame: DampingFrame,
     /// Plate speed below which the consolidation is at rest, m/s.
     pub rest_speed_m_s: f64,
     /// Shear displacement over which the moving half accelerates from rest, m (0: none).
@@ -223,6 +226,7 @@ impl DirectShearTest {
             geogrid,
             consolidation_creep_m_s: 0.0,
             moving_half: t.moving_half,
+            damping_frame: t.local_damping_frame,
             rest_speed_m_s: t.consolidation_rest_speed(),
             shear_start_m: t.shear_start_m,
             contacts: PlateContacts::default(),
@@ -301,6 +305,7 @@ impl DirectShearTest {
         }
         self.walls.set_lower_velocity(&mut self.world, lower);
         self.walls.set_upper_velocity(&mut self.world, upper);
+        self.world.damping_reference = self.damping_frame.reference(bx, lower, upper);
         if let Some(g) = &self.geogrid {
             g.move_clamps(&mut self.world, vx);
         }
@@ -474,6 +479,7 @@ impl DirectShearTest {
             geogrid: self.geogrid.clone(),
             consolidation_creep_m_s: self.consolidation_creep_m_s,
             moving_half: self.moving_half,
+            damping_frame: self.damping_frame,
             rest_speed_m_s: self.rest_speed_m_s,
             shear_start_m: self.shear_start_m,
             contacts: self.contacts,
@@ -506,6 +512,7 @@ impl DirectShearTest {
             geogrid: s.geogrid,
             consolidation_creep_m_s: s.consolidation_creep_m_s,
             moving_half: s.moving_half,
+            damping_frame: s.damping_frame,
             rest_speed_m_s: s.rest_speed_m_s,
             shear_start_m: s.shear_start_m,
             contacts: s.contacts,
@@ -594,6 +601,7 @@ pub struct DirectShearSaved {
     geogrid: Option<GridInWorld>,
     consolidation_creep_m_s: f64,
     moving_half: MovingHalf,
+    damping_frame: DampingFrame,
     rest_speed_m_s: f64,
     shear_start_m: f64,
     contacts: PlateContacts,

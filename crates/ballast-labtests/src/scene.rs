@@ -12,7 +12,7 @@ pub use geogrid::GeogridSection;
 
 use std::path::{Path, PathBuf};
 
-use ballast_boundary::{MovingHalf, ShearBox};
+use ballast_boundary::{DampingFrame, MovingHalf, ShearBox};
 use ballast_core::Material;
 use serde::{Deserialize, Serialize};
 
@@ -128,6 +128,11 @@ pub struct TestSection {
     /// consolidation. (Always serialized, as `consolidation_max_steps`.)
     #[serde(default)]
     pub shear_local_damping: Option<f64>,
+    /// What local damping damps against: `world` (PFC3D, default) or `box-halves` (each
+    /// particle's velocity relative to the half of the box holding its centre, so the moving
+    /// half's particles are not dragged; `ballast_boundary::DampingFrame`).
+    #[serde(default)]
+    pub local_damping_frame: DampingFrame,
     /// Servo: fraction of the stress error corrected per step.
     #[serde(default = "half")]
     pub servo_alpha: f64,

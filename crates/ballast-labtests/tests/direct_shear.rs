@@ -205,6 +205,11 @@ fn bad_scene_fields_are_named() {
     assert!(e.contains("test.normal_stress_pa"), "{e}");
     let e = parse_err(&q.replace("[test]\n", "[test]\nmoving_half = \"top\"\n"));
     assert!(e.contains("moving_half") && e.contains("upper"), "{e}");
+    let e = parse_err(&q.replace("[test]\n", "[test]\nlocal_damping_frame = \"halves\"\n"));
+    assert!(
+        e.contains("local_damping_frame") && e.contains("box-halves"),
+        "{e}"
+    );
     let e = parse_err(&q.replace("[test]\n", "[test]\nshear_local_damping = 1.5\n"));
     assert!(e.contains("test.shear_local_damping"), "{e}");
     for bad in ["-1e-3", "nan", "0.0185"] {

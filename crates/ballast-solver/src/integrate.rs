@@ -5,7 +5,8 @@
 //! keeps the world angular momentum exactly, so a torque-free clump conserves it to round-off.
 //!
 //! Local damping (PFC3D): each component of the force and moment is reduced by α·|F|·sign(v)
-//! with v the current (half-step) velocity component.
+//! with v the current (half-step) velocity component, taken relative to the world's
+//! [`crate::DampingReference`] where it has one.
 
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
@@ -163,6 +164,8 @@ pub(crate) struct BodyChunk {
 struct Motion {
     dt: f64,
     alpha: f64,
+    /// The motion local damping damps against (`None`: the world frame).
+    reference: Option<crate::DampingReference>,
     domain: Option<(Vec3, Vec3)>,
     /// Turn single-sphere bodies' orientations ([`World::sphere_orientation`]).
     sphere_turn: bool,
@@ -211,7 +214,11 @@ fn advance(
     let mut dissipated = 0.0;
     // Translation.
     let f = if alpha > 0.0 {
-        damp(*force, *v, alpha)
+        let v_rel = match &m.reference {
+            Some(r) => *v - r.velocity_at(x),
+            None => *v,
+        };
+        damp(*force, v_rel, alpha)
     } else {
         *force
     };
@@ -324,12 +331,14 @@ impl World {
         let motion = Motion {
             dt: self.dt_s,
             alpha: self.local_damping,
+            reference: self.damping_reference,
             domain: self.domain_m,
             sphere_turn: self.sphere_orientation,
         };
         let slow_motion = Motion {
             dt: self.multirate.map_or(self.dt_s, |m| m.slow_dt_s(self.dt_s)),
             alpha: self.local_damping,
+            reference: self.damping_reference,
             domain: self.domain_m,
             sphere_turn: self.sphere_orientation,
         };

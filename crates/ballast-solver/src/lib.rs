@@ -17,7 +17,8 @@
 //! Physics: translation by Newton's law with gravity; rotation of clumps by Euler's equations in
 //! the principal frame, integrated by the symplectic splitting of Dullweber, Leimkuhler &
 //! McLachlan (1997), which keeps the angular momentum of a free body exactly; PFC3D local
-//! damping; contact laws from `ballast-contact`.
+//! damping, in the world frame or against a [`DampingReference`] (the motion of two layers a
+//! boundary carries); contact laws from `ballast-contact`.
 //!
 //! Determinism: every parallel loop writes to its own slot and every sum runs in a fixed order
 //! over fixed-size chunks, so results are bit-identical for any thread count and run to run.
@@ -32,6 +33,7 @@ mod bodies;
 mod bonds;
 mod checkpoint;
 mod contacts;
+mod damping_reference;
 mod energy;
 mod error;
 mod integrate;
@@ -45,6 +47,7 @@ mod world;
 pub use bodies::{Bodies, BodyDef, BodyShape, Spheres};
 pub use bonds::{Bond, BondRecord, BondSet};
 pub use checkpoint::WorldState;
+pub use damping_reference::DampingReference;
 pub use energy::EnergyLedger;
 pub use error::SolverError;
 pub use multirate::MultiRate;

@@ -158,6 +158,7 @@ impl WorldBuilder {
             laws,
             gravity_m_s2: self.gravity_m_s2,
             local_damping: self.local_damping,
+            damping_reference: None,
             dt_s: dt,
             critical_dt_s: critical,
             step: 0,
@@ -240,6 +241,8 @@ pub struct World {
     pub gravity_m_s2: Vec3,
     /// PFC local damping α.
     pub local_damping: f64,
+    /// What local damping measures velocities against (`None`: the world frame, as PFC).
+    pub damping_reference: Option<crate::DampingReference>,
     /// Time step, s.
     pub dt_s: f64,
     /// Critical time step estimate at build, s.

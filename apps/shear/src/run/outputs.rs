@@ -111,6 +111,8 @@ pub struct Summary {
     pub damping_ratio: f64,
     /// Which half of the box moved: `lower` or `upper`.
     pub moving_half: String,
+    /// What local damping damped against while shearing: `world` or `box-halves`.
+    pub local_damping_frame: String,
     /// Shear displacement over which the moving half accelerated from rest, m.
     pub shear_start_m: f64,
     /// Geogrid bonds broken during the test.
