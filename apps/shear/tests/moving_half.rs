@@ -4,7 +4,7 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use ballast_core::curve::read_curve_csv;
 
@@ -20,20 +20,32 @@ fn mean_x_m(state: &Path) -> f64 {
     xs.iter().sum::<f64>() / xs.len() as f64
 }
 
-/// The small specimen prepared once in `dir`, sheared in both frames with `extra` arguments;
-/// returns the (lower, upper) run directories.
-fn both_frames(name: &str, extra: &[&str]) -> (std::path::PathBuf, std::path::PathBuf) {
+/// The small specimen, prepared once in a fresh directory `name`: (dir, scene, specimen).
+fn small_specimen(name: &str) -> (PathBuf, PathBuf, PathBuf) {
     let (dir, scene) = common::small_scene(name);
-    let scene = scene.to_str().unwrap();
     let prepared = dir.join("prepared");
-    let (ok, _, err) = common::shear(&["run", scene, "--out", prepared.to_str().unwrap()]);
+    let (ok, _, err) = common::shear(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--out",
+        prepared.to_str().unwrap(),
+    ]);
     assert!(ok, "{err}");
-    let specimen = prepared.join("specimen.json");
+    (dir, scene, prepared.join("specimen.json"))
+}
+
+/// That specimen sheared with either half moving and `extra` arguments, into `dir/TAG_lower`
+/// and `dir/TAG_upper`; returns those directories.
+fn both_frames(
+    (dir, scene, specimen): &(PathBuf, PathBuf, PathBuf),
+    tag: &str,
+    extra: &[&str],
+) -> (PathBuf, PathBuf) {
     let run = |half: &str| {
-        let out = dir.join(half);
+        let out = dir.join(format!("{tag}_{half}"));
         let mut args = vec![
             "run",
-            scene,
+            scene.to_str().unwrap(),
             "--specimen",
             specimen.to_str().unwrap(),
             "--moving-half",
@@ -43,7 +55,7 @@ fn both_frames(name: &str, extra: &[&str]) -> (std::path::PathBuf, std::path::Pa
         ];
         args.extend_from_slice(extra);
         let (ok, _, err) = common::shear(&args);
-        assert!(ok, "{half}: {err}");
+        assert!(ok, "{tag} {half}: {err}");
         out
     };
     (run("lower"), run("upper"))
@@ -69,30 +81,14 @@ fn early_shear_gap(lower: &Path, upper: &Path) -> f64 {
 /// PFC's damping jumps with that sign.
 #[test]
 fn damping_against_the_box_halves_is_the_same_in_both_frames() {
-    let (lower, upper) = both_frames(
-        "moving_half_damped_test",
-        &["--local-damping-frame", "box-halves"],
-    );
+    let small = small_specimen("moving_half_damped_test");
+    let (lower, upper) = both_frames(&small, "halves", &["--local-damping-frame", "box-halves"]);
     assert_eq!(common::summary(&lower)["local_damping_frame"], "box-halves");
     assert_eq!(common::summary(&lower)["local_damping"], 0.7);
     let halves = early_shear_gap(&lower, &upper);
-    let dir = lower.parent().unwrap();
-    let world = |half: &str| {
-        let out = dir.join(format!("world_{half}"));
-        let (ok, _, err) = common::shear(&[
-            "run",
-            dir.join("small.toml").to_str().unwrap(),
-            "--specimen",
-            dir.join("prepared/specimen.json").to_str().unwrap(),
-            "--moving-half",
-            half,
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        assert!(ok, "{err}");
-        out
-    };
-    let world_gap = early_shear_gap(&world("lower"), &world("upper"));
+    let (lower, upper) = both_frames(&small, "world", &[]);
+    assert_eq!(common::summary(&lower)["local_damping_frame"], "world");
+    let world_gap = early_shear_gap(&lower, &upper);
     assert!(halves < 1e-4, "box halves: τ parts by {halves} of σn");
     assert!(
         world_gap > 0.05,
@@ -102,7 +98,8 @@ fn damping_against_the_box_halves_is_the_same_in_both_frames() {
 
 #[test]
 fn the_upper_frame_gives_the_lower_frame_curve_without_local_damping() {
-    let (lower, upper) = both_frames("moving_half_test", &["--local-damping", "0"]);
+    let small = small_specimen("moving_half_test");
+    let (lower, upper) = both_frames(&small, "undamped", &["--local-damping", "0"]);
     assert_eq!(common::summary(&upper)["moving_half"], "upper");
     assert_eq!(common::summary(&lower)["moving_half"], "lower");
     let a = read_curve_csv(&lower.join("curve.csv")).unwrap();

@@ -12,20 +12,36 @@ use std::path::Path;
 
 use ballast_labtests::{DirectShearScene, DirectShearTest, Specimen};
 
-fn main() -> Result<(), String> {
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("shear_hold: {e}");
+        std::process::exit(2);
+    }
+}
+
+fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
     if args.len() != 6 {
         return Err("usage: shear_hold SCENE SPECIMEN V_M_S STOP_MM HOLD_S".into());
     }
-    let number = |k: usize, what: &str| {
-        args[k]
-            .parse::<f64>()
-            .map_err(|e| format!("{what} {:?}: {e}", args[k]))
+    // Each number must be finite and positive; the scene's own check then sees the velocity.
+    let positive = |k: usize, what: &str| match args[k].parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("{what} must be a positive number (got {x})")),
+        Err(e) => Err(format!("{what} {:?}: {e}", args[k])),
     };
     let mut scene = DirectShearScene::from_file(Path::new(&args[1]))?;
     let specimen = Specimen::load(Path::new(&args[2]))?;
-    scene.test.shear_velocity_m_s = number(3, "V_M_S")?;
-    let (stop_m, hold_s) = (number(4, "STOP_MM")? * 1e-3, number(5, "HOLD_S")?);
+    scene.test.shear_velocity_m_s = positive(3, "V_M_S")?;
+    scene.validate().map_err(|e| format!("{}: {e}", args[1]))?;
+    let (stop_m, hold_s) = (positive(4, "STOP_MM")? * 1e-3, positive(5, "HOLD_S")?);
+    if stop_m > scene.test.shear_displacement_m {
+        return Err(format!(
+            "STOP_MM {} is beyond the scene's test.shear_displacement_m ({} mm), which the box's walls cover",
+            args[4],
+            scene.test.shear_displacement_m * 1e3
+        ));
+    }
     let mut test = DirectShearTest::new(&scene, &specimen)?;
     let steps = test.consolidate(scene.test.consolidation_cap(test.world.dt_s))?;
     eprintln!(

@@ -35,13 +35,6 @@ impl DampingReference {
             self.above_m_s
         }
     }
-
-    /// Both layers translating at velocities that are finite.
-    pub fn is_finite(&self) -> bool {
-        self.plane_z_m.is_finite()
-            && self.below_m_s.iter().all(|v| v.is_finite())
-            && self.above_m_s.iter().all(|v| v.is_finite())
-    }
 }
 
 #[cfg(test)]
@@ -57,11 +50,5 @@ mod tests {
         };
         assert_eq!(r.velocity_at(&Vec3::new(5.0, -3.0, 0.0999)), r.below_m_s);
         assert_eq!(r.velocity_at(&Vec3::new(0.0, 0.0, 0.1)), r.above_m_s);
-        assert!(r.is_finite());
-        assert!(!DampingReference {
-            plane_z_m: f64::NAN,
-            ..r
-        }
-        .is_finite());
     }
 }
