@@ -77,6 +77,28 @@ pub(crate) struct BodyLoad {
     pub slip: f64,
 }
 
+/// The sign of a pair's result on one of its bodies: the sign bit to flip (none on the `j`
+/// side, whose force the pair stores; all on the `i` side).
+#[derive(Clone, Copy)]
+struct SideSign(u64);
+
+/// The [`SideSign`] of incidence `e`. Flipping the sign bit is exactly IEEE negation; as a
+/// mask it needs no branch, where a branch on the side (taken half the time, at random) was
+/// mispredicted once per two touching incidences.
+#[inline(always)]
+fn side_sign(e: u32) -> SideSign {
+    SideSign(u64::from(!e & SIDE_J) << 32)
+}
+
+impl SideSign {
+    /// `v` on this side: `v` for `j`, `−v` for `i`.
+    #[inline(always)]
+    fn apply(self, v: Vec3) -> Vec3 {
+        let flip = |x: f64| f64::from_bits(x.to_bits() ^ self.0);
+        Vec3::new(flip(v.x), flip(v.y), flip(v.z))
+    }
+}
+
 /// Sum the touching incidences of body `k` (centre of mass `x`, weight `weight`) in list
 /// order. With `EXTRAS = false` the moments and dashpot parts are not read: the pair loop
 /// found none this step, so they are all zero.
@@ -107,16 +129,12 @@ pub(crate) fn body_load<const EXTRAS: bool>(
             continue;
         }
         let o = unsafe { c.out.get_unchecked(p) };
-        let on_j = e & SIDE_J != 0;
-        let fk = if on_j { o.force } else { -o.force };
+        let side = side_sign(e);
+        let fk = side.apply(o.force);
         l.force += fk;
         if EXTRAS && flags & EXTRA != 0 {
             let xp = unsafe { c.extra.get_unchecked(p) };
-            let (mk, dk) = if on_j {
-                (xp.moment, xp.damp_force)
-            } else {
-                (-xp.moment, -xp.damp_force)
-            };
+            let (mk, dk) = (side.apply(xp.moment), side.apply(xp.damp_force));
             l.torque += (o.point - x).cross(&fk) + mk;
             l.dashpot.0 += dk;
             l.dashpot.1 += (o.point - x).cross(&dk);
@@ -230,14 +248,19 @@ impl PairInputs<'_> {
 }
 
 impl ChunkStats {
-    /// Book touching pair `slot`: whether it has extra parts, and its overlap as a fraction of
-    /// the radius.
+    /// Book touching pair `slot`: whether it has extra parts, and its overlap `depth` as a
+    /// fraction of the radius `radius`. The fraction is divided out only for a pair that may
+    /// beat the worst so far; the test before it errs on the side of dividing, so the result
+    /// is that of dividing every time.
     #[inline(always)]
-    fn note(&mut self, extra: bool, overlap_fraction: f64, slot: usize) {
+    fn note(&mut self, extra: bool, depth: f64, radius: f64, slot: usize) {
         self.extras |= extra;
-        if overlap_fraction > self.worst_fraction {
-            self.worst_fraction = overlap_fraction;
-            self.worst_pair = slot as u32;
+        if depth >= self.worst_fraction * radius * (1.0 - 4.0 * f64::EPSILON) {
+            let overlap_fraction = depth / radius;
+            if overlap_fraction > self.worst_fraction {
+                self.worst_fraction = overlap_fraction;
+                self.worst_pair = slot as u32;
+            }
         }
     }
 }
@@ -373,7 +396,7 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
                         *rolling = hist.rolling_moment_n_m;
                     }
                     let with_extra = has_extra(&f);
-                    st.note(with_extra, ov.depth_m / ri.min(rj), base + k);
+                    st.note(with_extra, ov.depth_m, ri.min(rj), base + k);
                     *out = PairForce {
                         force: f.force_on_j_n,
                         point: ov.point_m,
@@ -440,7 +463,7 @@ fn wall_pairs(
                 };
                 let idx = s.material[si] as usize * nm + wall.material as usize;
                 let f = w.force(idx, &kin, &mut hist[k]);
-                st.note(has_extra(&f), ov.depth_m / r, base + k);
+                st.note(has_extra(&f), ov.depth_m, r, base + k);
                 out[k] = PairOut::touching(&f, &ov);
             }
             *stats_out = st;
@@ -666,6 +689,54 @@ mod tests {
         let gone = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
         assert_eq!(gone.force, Vec3::zeros());
         assert_eq!(gone.slip, 0.0);
+    }
+
+    /// The side's sign is IEEE negation on the `i` side and nothing on the `j` side, bit for
+    /// bit (zeros, infinities and subnormals included).
+    #[test]
+    fn side_sign_is_negation_on_the_i_side() {
+        use super::{side_sign, SIDE_J};
+        let values = [0.0, -0.0, 1.5, -2.25e-310, f64::INFINITY, -f64::MAX, 3e-12];
+        for &a in &values {
+            for &b in &values {
+                let v = Vec3::new(a, b, -a);
+                let on_i = side_sign(7).apply(v);
+                let on_j = side_sign(7 | SIDE_J).apply(v);
+                for k in 0..3 {
+                    assert_eq!(on_i[k].to_bits(), (-v[k]).to_bits());
+                    assert_eq!(on_j[k].to_bits(), v[k].to_bits());
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// The worst overlap booked without a division per contact is the one booked with it:
+        /// same fraction, same pair, for any sequence of contacts.
+        #[test]
+        fn worst_overlap_is_that_of_dividing_every_contact(
+            contacts in proptest::collection::vec((1e-9f64..1e-2, 1e-4f64..5e-2), 1..64),
+            ties in proptest::collection::vec(0usize..64, 0..8),
+        ) {
+            let mut contacts = contacts;
+            // Repeat some contacts exactly (and scaled), so that near ties are tried.
+            for &t in &ties {
+                let (d, r) = contacts[t % contacts.len()];
+                contacts.push((d, r));
+                contacts.push((d * 3.0, r * 3.0));
+            }
+            let mut st = super::ChunkStats::default();
+            let (mut worst, mut pair) = (0.0f64, 0u32);
+            for (k, &(depth, radius)) in contacts.iter().enumerate() {
+                st.note(false, depth, radius, k);
+                let f = depth / radius;
+                if f > worst {
+                    (worst, pair) = (f, k as u32);
+                }
+            }
+            proptest::prop_assert_eq!(st.worst_fraction.to_bits(), worst.to_bits());
+            proptest::prop_assert_eq!(st.worst_pair, pair);
+        }
     }
 
     #[test]
