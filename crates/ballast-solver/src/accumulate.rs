@@ -316,6 +316,21 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
                 // Kept local and stored once: neighbouring chunks' stats share cache lines.
                 let mut st = ChunkStats::default();
                 let pairs = &pairs[base..base + out.len()];
+                // The arrays as local slices: read through the closure's captures, their
+                // addresses were loaded again for every candidate (the loop's stores might
+                // have changed them, as far as the compiler could tell).
+                let (radius, pos, body, material) = (
+                    s.radius.as_slice(),
+                    s.pos.as_slice(),
+                    s.body.as_slice(),
+                    s.material.as_slice(),
+                );
+                let (vel, omega, body_pos, mass) = (
+                    b.vel.as_slice(),
+                    b.omega.as_slice(),
+                    b.pos.as_slice(),
+                    b.mass.as_slice(),
+                );
                 for (k, ((((&(i, j), out), extra), (shear, rolling)), flags)) in pairs
                     .iter()
                     .zip(out.iter_mut())
@@ -330,10 +345,10 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
                     // read was a tenth of the instructions of a step.
                     let (ri, rj, xi, xj) = unsafe {
                         (
-                            *s.radius.get_unchecked(i),
-                            *s.radius.get_unchecked(j),
-                            *s.pos.get_unchecked(i),
-                            *s.pos.get_unchecked(j),
+                            *radius.get_unchecked(i),
+                            *radius.get_unchecked(j),
+                            *pos.get_unchecked(i),
+                            *pos.get_unchecked(j),
                         )
                     };
                     let Some(ov) = sphere_sphere(Vec3::from(xi), ri, Vec3::from(xj), rj) else {
@@ -351,10 +366,10 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
                     // SAFETY: as above.
                     let (bi, bj, mat_i, mat_j) = unsafe {
                         (
-                            *s.body.get_unchecked(i) as usize,
-                            *s.body.get_unchecked(j) as usize,
-                            *s.material.get_unchecked(i) as usize,
-                            *s.material.get_unchecked(j) as usize,
+                            *body.get_unchecked(i) as usize,
+                            *body.get_unchecked(j) as usize,
+                            *material.get_unchecked(i) as usize,
+                            *material.get_unchecked(j) as usize,
                         )
                     };
                     assert!(
@@ -364,14 +379,14 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
                     // SAFETY: bi, bj < nb, the length of every body array (`body_arrays`).
                     let (vel_i, vel_j, omega_i, omega_j, pos_i, pos_j, mi, mj) = unsafe {
                         (
-                            *b.vel.get_unchecked(bi),
-                            *b.vel.get_unchecked(bj),
-                            *b.omega.get_unchecked(bi),
-                            *b.omega.get_unchecked(bj),
-                            *b.pos.get_unchecked(bi),
-                            *b.pos.get_unchecked(bj),
-                            *b.mass.get_unchecked(bi),
-                            *b.mass.get_unchecked(bj),
+                            *vel.get_unchecked(bi),
+                            *vel.get_unchecked(bj),
+                            *omega.get_unchecked(bi),
+                            *omega.get_unchecked(bj),
+                            *body_pos.get_unchecked(bi),
+                            *body_pos.get_unchecked(bj),
+                            *mass.get_unchecked(bi),
+                            *mass.get_unchecked(bj),
                         )
                     };
                     let vi = vel_i + omega_i.cross(&(ov.point_m - pos_i));
