@@ -5,6 +5,7 @@
 //!
 //! - [`broad_phase`]: candidate sphere pairs for strongly polydisperse packings (multilevel grid
 //!   with Verlet lists and a skin).
+//! - [`lanes`]: two contacts at once in SSE2 lanes, with the bits of one at a time.
 //! - [`narrow`]: sphere–sphere, sphere–plane and sphere–rectangle overlap (two-sided plates or
 //!   one-sided faces), normal and point.
 //! - [`laws`]: contact laws, one file each, behind the [`laws::ContactLaw`] trait and the
@@ -18,6 +19,7 @@
 
 pub mod bond;
 pub mod broad_phase;
+pub mod lanes;
 pub mod laws;
 pub mod narrow;
 

@@ -35,6 +35,29 @@ pub fn sphere_sphere(x1: Vec3, r1: f64, x2: Vec3, r2: f64) -> Option<Overlap> {
     })
 }
 
+/// [`sphere_sphere`] for two pairs known to overlap, lane by lane the same operations (so
+/// the same bits): overlap depths, unit normals and contact points.
+#[inline(always)]
+pub fn sphere_sphere_x2(
+    x1: crate::lanes::V2,
+    r1: crate::lanes::F2,
+    x2: crate::lanes::V2,
+    r2: crate::lanes::F2,
+) -> (crate::lanes::F2, crate::lanes::V2, crate::lanes::V2) {
+    use crate::lanes::{F2, V2};
+    let d = x2 - x1;
+    let rsum = r1 + r2;
+    let dist = d.norm_squared().sqrt();
+    let normal = V2::select(
+        dist.gt(F2::splat(0.0)),
+        d.unscale(dist),
+        V2::splat(Vec3::z()),
+    );
+    let depth = rsum - dist;
+    let point = x1 + normal.scale(r1 - F2::splat(0.5) * depth);
+    (depth, normal, point)
+}
+
 /// Wall geometry in the world.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum WallGeometry {
@@ -172,6 +195,39 @@ impl WallGeometry {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        /// Two overlapping pairs in lanes: the bits of `sphere_sphere` for each, coincident
+        /// centres included.
+        #[test]
+        fn two_lanes_give_the_bits_of_sphere_sphere(
+            a in proptest::array::uniform3(-1.0f64..1.0),
+            d in proptest::array::uniform3(-0.01f64..0.01),
+            b in proptest::array::uniform3(-1.0f64..1.0),
+            r in proptest::array::uniform4(0.006f64..0.02),
+            coincident in proptest::bool::ANY,
+        ) {
+            use crate::lanes::{F2, V2};
+            let (x1, y1) = (Vec3::from(a), Vec3::from(b));
+            let x2 = x1 + Vec3::from(d);
+            let y2 = if coincident { y1 } else { y1 - Vec3::from(d) };
+            let (depth, normal, point) = sphere_sphere_x2(
+                V2::new(x1, y1),
+                F2::new(r[0], r[2]),
+                V2::new(x2, y2),
+                F2::new(r[1], r[3]),
+            );
+            let (depth, normal, point) = (depth.lanes(), normal.lanes(), point.lanes());
+            for (l, (p, q, ra, rb)) in [(x1, x2, r[0], r[1]), (y1, y2, r[2], r[3])].into_iter().enumerate() {
+                let o = sphere_sphere(p, ra, q, rb).expect("the pairs overlap");
+                proptest::prop_assert_eq!(depth[l].to_bits(), o.depth_m.to_bits());
+                for c in 0..3 {
+                    proptest::prop_assert_eq!(normal[l][c].to_bits(), o.normal[c].to_bits());
+                    proptest::prop_assert_eq!(point[l][c].to_bits(), o.point_m[c].to_bits());
+                }
+            }
+        }
+    }
 
     #[test]
     fn sphere_pair_geometry() {

@@ -13,6 +13,7 @@ use rayon::prelude::*;
 
 use crate::contacts::{ContactSet, PairExtra, PairForce, PairOut, EXTRA, LIVE, SIDE_J, TOUCHING};
 use crate::integrate::BodyChunk;
+use crate::pair_lanes::{linear_chunk_in_lanes, ChunkSlots};
 use crate::{SolverError, World};
 
 impl PairOut {
@@ -181,14 +182,33 @@ fn body_arrays(b: &crate::Bodies) -> usize {
 }
 
 /// What the pair loops need of the world, borrowed once.
-struct PairInputs<'a> {
-    bodies: &'a crate::Bodies,
-    spheres: &'a crate::Spheres,
-    params: &'a [ballast_contact::PairParameters],
+pub(crate) struct PairInputs<'a> {
+    pub bodies: &'a crate::Bodies,
+    pub spheres: &'a crate::Spheres,
+    pub params: &'a [ballast_contact::PairParameters],
     laws: &'a [ballast_contact::Law],
-    n_materials: usize,
+    pub n_materials: usize,
     /// Every material pair uses the linear law (the pair loop then holds that law alone).
     all_linear: bool,
+    /// No material pair has a dashpot (with `all_linear`, the pairs go in lanes:
+    /// `pair_lanes.rs`).
+    no_dashpots: bool,
+}
+
+#[cfg(test)]
+impl<'a> PairInputs<'a> {
+    /// A world's pair inputs (tests: the loops borrow the contacts apart).
+    pub(crate) fn of(w: &'a World) -> Self {
+        PairInputs {
+            bodies: &w.bodies,
+            spheres: &w.spheres,
+            params: &w.pair_params,
+            laws: &w.laws,
+            n_materials: w.materials.len(),
+            all_linear: w.laws.iter().all(|l| *l == Law::Linear),
+            no_dashpots: w.pair_params.iter().all(|p| p.damping_ratio == 0.0),
+        }
+    }
 }
 
 /// The worst overlap of a set of chunks (fraction of the radius, pair index) and whether any
@@ -253,7 +273,7 @@ impl ChunkStats {
     /// beat the worst so far; the test before it errs on the side of dividing, so the result
     /// is that of dividing every time.
     #[inline(always)]
-    fn note(&mut self, extra: bool, depth: f64, radius: f64, slot: usize) {
+    pub(crate) fn note(&mut self, extra: bool, depth: f64, radius: f64, slot: usize) {
         self.extras |= extra;
         if depth >= self.worst_fraction * radius * (1.0 - 4.0 * f64::EPSILON) {
             let overlap_fraction = depth / radius;
@@ -313,9 +333,19 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
         .for_each(
             |(chunk, ((((out, extra), (shear, rolling)), flags), stats_out))| {
                 let base = lo + chunk * CHUNK;
+                let pairs = &pairs[base..base + out.len()];
+                if ALL_LINEAR && w.no_dashpots {
+                    let slots = ChunkSlots {
+                        pairs,
+                        out,
+                        shear,
+                        flags,
+                    };
+                    *stats_out = linear_chunk_in_lanes(w, slots, base, dt);
+                    return;
+                }
                 // Kept local and stored once: neighbouring chunks' stats share cache lines.
                 let mut st = ChunkStats::default();
-                let pairs = &pairs[base..base + out.len()];
                 // The arrays as local slices: read through the closure's captures, their
                 // addresses were loaded again for every candidate (the loop's stores might
                 // have changed them, as far as the compiler could tell).
@@ -500,6 +530,7 @@ impl World {
             laws: &self.laws,
             n_materials: self.materials.len(),
             all_linear: self.laws.iter().all(|l| *l == Law::Linear),
+            no_dashpots: self.pair_params.iter().all(|p| p.damping_ratio == 0.0),
         };
         let c = &mut self.contacts;
         c.ensure_live();

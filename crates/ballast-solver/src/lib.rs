@@ -38,6 +38,7 @@ mod energy;
 mod error;
 mod integrate;
 pub mod multirate;
+mod pair_lanes;
 pub mod scene;
 mod snapshot;
 pub mod timestep;

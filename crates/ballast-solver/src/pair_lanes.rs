@@ -1,0 +1,436 @@
+//! The sphere pairs of one chunk, for a world whose every pair uses the linear law without
+//! dashpots (the bench beds, and the work LIGGGHTS is compared on): first the touching test
+//! of every candidate, its outcome kept without a branch; then the touching pairs two at a
+//! time in the SSE2 lanes of `ballast_contact::lanes`.
+//!
+//! Why: the scalar code holds a three-component vector in a pair of registers, and a third of
+//! its instructions for a contact were copies, shuffles and spills; in lanes each operation
+//! serves two contacts. Each lane does the operations of the scalar path in its order, so the
+//! results are the bits of `accumulate::sphere_pairs` (tests in `ballast-contact`, and the
+//! bench's fingerprint).
+
+use ballast_contact::lanes::{F2, V2};
+use ballast_contact::laws::linear::force_without_dashpots_x2;
+use ballast_contact::narrow::sphere_sphere_x2;
+use ballast_core::Vec3;
+
+use crate::accumulate::{ChunkStats, PairInputs, CHUNK};
+use crate::contacts::{PairForce, LIVE, TOUCHING};
+
+/// The slots of one chunk of pairs, all as long as `pairs`.
+pub(crate) struct ChunkSlots<'a> {
+    pub pairs: &'a [(u32, u32)],
+    pub out: &'a mut [PairForce],
+    pub shear: &'a mut [Vec3],
+    pub flags: &'a mut [u8],
+}
+
+/// What one touching pair `(i, j)` needs: radii, centres, the two bodies' velocities, spins
+/// and centres of mass, and the pair's kn, ks and friction.
+type Gathered = (
+    (f64, f64),
+    (Vec3, Vec3),
+    (Vec3, Vec3),
+    (Vec3, Vec3),
+    (Vec3, Vec3),
+    (f64, f64, f64),
+);
+
+#[inline(always)]
+fn gather(w: &PairInputs, (i, j): (u32, u32)) -> Gathered {
+    let (s, b) = (w.spheres, w.bodies);
+    let (i, j) = (i as usize, j as usize);
+    // SAFETY: i, j < the sphere count, the length of every sphere array (checked by the
+    // caller: the pair list against the spheres, the arrays against each other).
+    let (bi, bj, mi, mj) = unsafe {
+        (
+            *s.body.get_unchecked(i) as usize,
+            *s.body.get_unchecked(j) as usize,
+            *s.material.get_unchecked(i) as usize,
+            *s.material.get_unchecked(j) as usize,
+        )
+    };
+    let nb = b.vel.len();
+    assert!(
+        bi < nb && bj < nb,
+        "sphere of a body beyond the {nb} bodies"
+    );
+    let p = &w.params[mi * w.n_materials + mj];
+    // SAFETY: i, j as above; bi, bj < nb, the length of the three body arrays (checked by
+    // the caller).
+    unsafe {
+        (
+            (*s.radius.get_unchecked(i), *s.radius.get_unchecked(j)),
+            (
+                Vec3::from(*s.pos.get_unchecked(i)),
+                Vec3::from(*s.pos.get_unchecked(j)),
+            ),
+            (*b.vel.get_unchecked(bi), *b.vel.get_unchecked(bj)),
+            (*b.omega.get_unchecked(bi), *b.omega.get_unchecked(bj)),
+            (*b.pos.get_unchecked(bi), *b.pos.get_unchecked(bj)),
+            (p.kn_n_m, p.ks_n_m, p.friction),
+        )
+    }
+}
+
+/// Evaluate a chunk whose first pair is pair `base` of the list, over the time `dt`. The caller
+/// has checked the pair list against the sphere arrays (`ContactSet::pairs_within`).
+///
+/// On a processor with AVX the same code runs compiled for it: its three-operand instructions
+/// spare the register copies that SSE2's two-operand ones need. The operations, and so the
+/// bits, are the same (no fused multiply-add is enabled).
+pub(crate) fn linear_chunk_in_lanes(
+    w: &PairInputs,
+    slots: ChunkSlots,
+    base: usize,
+    dt: f64,
+) -> ChunkStats {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX, just checked.
+        return unsafe { chunk_with_avx(w, slots, base, dt) };
+    }
+    chunk(w, slots, base, dt)
+}
+
+/// [`chunk`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn chunk_with_avx(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats {
+    chunk(w, slots, base, dt)
+}
+
+/// [`linear_chunk_in_lanes`], for any processor.
+#[inline(always)]
+fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats {
+    let ChunkSlots {
+        pairs,
+        out,
+        shear,
+        flags,
+    } = slots;
+    let n = pairs.len();
+    assert!(
+        n <= CHUNK && out.len() == n && shear.len() == n && flags.len() == n,
+        "chunk slots of different lengths"
+    );
+    let (s, b) = (w.spheres, w.bodies);
+    let (radius, pos) = (s.radius.as_slice(), s.pos.as_slice());
+    let mut touching = [0u16; CHUNK];
+    let mut n_touching = 0;
+    for k in 0..n {
+        let (i, j) = pairs[k];
+        // SAFETY: i, j < the sphere count, the length of `radius` and `pos`: the pair list was
+        // checked against it (`ContactSet::pairs_within`, asserted by the caller).
+        let (ri, rj, xi, xj) = unsafe {
+            (
+                *radius.get_unchecked(i as usize),
+                *radius.get_unchecked(j as usize),
+                *pos.get_unchecked(i as usize),
+                *pos.get_unchecked(j as usize),
+            )
+        };
+        let rsum = ri + rj;
+        let dist2 = (Vec3::from(xj) - Vec3::from(xi)).norm_squared();
+        // `sphere_sphere`'s test, negated as written: NaN centres count as touching, as
+        // there (the body pass then stops on them).
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let touches = !(dist2 >= rsum * rsum);
+        // `n_touching <= k < CHUNK <= u16::MAX + 1`.
+        touching[n_touching] = k as u16;
+        n_touching += usize::from(touches);
+        // Not touching, but touched at its last evaluation: no result (its slots are not read
+        // without a flag), and the next touch starts from rest.
+        if !touches & (flags[k] != 0) {
+            shear[k] = Vec3::zeros();
+            flags[k] = 0;
+        }
+    }
+    let nb = b.vel.len();
+    assert!(
+        b.omega.len() == nb && b.pos.len() == nb,
+        "body arrays of different lengths"
+    );
+    assert!(
+        s.body.len() == radius.len() && s.material.len() == radius.len(),
+        "sphere arrays of different lengths"
+    );
+    let mut st = ChunkStats::default();
+    let mut t = 0;
+    while t < n_touching {
+        // An odd last pair goes in both lanes; the second copy is not stored.
+        let ka = usize::from(touching[t]);
+        let kb = usize::from(touching[(t + 1).min(n_touching - 1)]);
+        let two = t + 1 < n_touching;
+        let (ra, xa, va, wa, pa, ca) = gather(w, pairs[ka]);
+        let (rb, xb, vb, wb, pb, cb) = gather(w, pairs[kb]);
+        let (ri, rj) = (F2::new(ra.0, rb.0), F2::new(ra.1, rb.1));
+        let (depth, normal, point) =
+            sphere_sphere_x2(V2::new(xa.0, xb.0), ri, V2::new(xa.1, xb.1), rj);
+        let vi = V2::new(va.0, vb.0) + V2::new(wa.0, wb.0).cross(point - V2::new(pa.0, pb.0));
+        let vj = V2::new(va.1, vb.1) + V2::new(wa.1, wb.1).cross(point - V2::new(pa.1, pb.1));
+        let mut fs = V2::new(shear[ka], shear[kb]);
+        let (force, slip) = force_without_dashpots_x2(
+            F2::new(ca.0, cb.0),
+            F2::new(ca.1, cb.1),
+            F2::new(ca.2, cb.2),
+            normal,
+            depth,
+            vj - vi,
+            dt,
+            &mut fs,
+        );
+        let (fs, force, point) = (fs.lanes(), force.lanes(), point.lanes());
+        let (depth, slip) = (depth.lanes(), slip.lanes());
+        let radii = [ra.0.min(ra.1), rb.0.min(rb.1)];
+        for (l, k) in [ka, kb].into_iter().enumerate().take(1 + usize::from(two)) {
+            st.note(false, depth[l], radii[l], base + k);
+            shear[k] = fs[l];
+            out[k] = PairForce {
+                force: force[l],
+                point: point[l],
+                friction: slip[l],
+                depth: depth[l],
+            };
+            flags[k] = LIVE | TOUCHING;
+        }
+        t += 2;
+    }
+    st
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use ballast_contact::laws::linear::LinearLaw;
+    use ballast_contact::narrow::sphere_sphere;
+    use ballast_contact::{ContactHistory, ContactKinematics, ContactLaw};
+    use ballast_core::{ClumpTemplate, Material, Quat, Rng, Vec3};
+
+    use super::*;
+    use crate::{BodyDef, World, WorldBuilder};
+
+    /// Spheres of two materials and a few clumps, packed closer than their diameters so that
+    /// about a third of the candidate pairs touch, moving and spinning at random.
+    fn world() -> World {
+        let mut rng = Rng::new(11);
+        let mut b = WorldBuilder::default();
+        let material = |name: &str, kn: f64, ks: f64, mu: f64| Material {
+            name: name.into(),
+            density_kg_m3: 2650.0,
+            kn_n_m: kn,
+            ks_n_m: ks,
+            friction: mu,
+            damping_ratio: 0.0,
+            rolling_friction: 0.0,
+            adhesion_j_m2: 0.0,
+        };
+        let rock = b.material(material("rock", 2e7, 1e7, 0.5));
+        let soft = b.material(material("soft", 3e6, 0.0, 0.3));
+        let template = Arc::new(
+            ClumpTemplate::from_spheres(
+                "pair",
+                &[([-3e-3, 0.0, 0.0], 4e-3), ([3e-3, 0.0, 0.0], 4e-3)],
+            )
+            .with_union_mass_properties(32),
+        );
+        for k in 0..1500 {
+            let c = Vec3::new((k % 12) as f64, ((k / 12) % 12) as f64, (k / 144) as f64) * 9e-3
+                + Vec3::new(
+                    rng.range(-1e-3, 1e-3),
+                    rng.range(-1e-3, 1e-3),
+                    rng.range(-1e-3, 1e-3),
+                );
+            let mut def = if k % 10 == 3 {
+                let q = Quat::from_euler_angles(rng.range(0.0, 3.0), rng.range(0.0, 3.0), 0.0);
+                BodyDef::clump(template.clone(), rock, c, q)
+            } else {
+                BodyDef::sphere(
+                    rng.range(4e-3, 5.5e-3),
+                    if k % 3 == 0 { soft } else { rock },
+                    c,
+                )
+            };
+            def.velocity_m_s = Vec3::new(
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+                rng.range(-1.0, 1.0),
+            );
+            def.angular_velocity_rad_s = Vec3::new(
+                rng.range(-50.0, 50.0),
+                rng.range(-50.0, 50.0),
+                rng.range(-50.0, 50.0),
+            );
+            b.bodies.push(def);
+        }
+        b.gravity_m_s2 = Vec3::zeros();
+        b.max_overlap_fraction = 1.0;
+        b.build().expect("the test world builds")
+    }
+
+    /// The scalar pair loop's result for one candidate: shear force, result and flags after.
+    fn scalar(
+        w: &World,
+        (i, j): (u32, u32),
+        shear: Vec3,
+        flags: u8,
+        dt: f64,
+    ) -> (Vec3, Option<PairForce>, u8) {
+        let (s, b) = (&w.spheres, &w.bodies);
+        let (i, j) = (i as usize, j as usize);
+        let Some(ov) = sphere_sphere(
+            Vec3::from(s.pos[i]),
+            s.radius[i],
+            Vec3::from(s.pos[j]),
+            s.radius[j],
+        ) else {
+            return if flags != 0 {
+                (Vec3::zeros(), None, 0)
+            } else {
+                (shear, None, flags)
+            };
+        };
+        let (bi, bj) = (s.body[i] as usize, s.body[j] as usize);
+        let vi = b.vel[bi] + b.omega[bi].cross(&(ov.point_m - b.pos[bi]));
+        let vj = b.vel[bj] + b.omega[bj].cross(&(ov.point_m - b.pos[bj]));
+        let kin = ContactKinematics {
+            normal: ov.normal,
+            depth_m: ov.depth_m,
+            relative_velocity_m_s: vj - vi,
+            relative_angular_velocity_rad_s: Vec3::zeros(),
+            effective_mass_kg: 1.0,
+            rolling_radius_m: 1.0,
+            dt_s: dt,
+        };
+        let p = w.pair_parameters(s.material[i] as usize, s.material[j] as usize);
+        let mut h = ContactHistory {
+            shear_force_n: shear,
+            rolling_moment_n_m: Vec3::zeros(),
+        };
+        let f = LinearLaw.force(&p, &kin, &mut h);
+        let out = PairForce {
+            force: f.force_on_j_n,
+            point: ov.point_m,
+            friction: f.friction_dissipated_j,
+            depth: ov.depth_m,
+        };
+        (h.shear_force_n, Some(out), LIVE | TOUCHING)
+    }
+
+    fn same(a: Vec3, b: Vec3) -> bool {
+        a.iter()
+            .zip(b.iter())
+            .all(|(x, y)| x.to_bits() == y.to_bits())
+    }
+
+    /// Every chunk in lanes (and compiled for AVX, where the processor has it) gives the bits
+    /// of the scalar pair loop, for touching and parted pairs, fresh and loaded histories,
+    /// sticking and slipping, single spheres and clumps, odd and even touching counts.
+    #[test]
+    fn lanes_give_the_bits_of_the_scalar_pair_loop() {
+        let w = world();
+        let inputs = PairInputs::of(&w);
+        assert!(w.pair_params.iter().all(|p| p.damping_ratio == 0.0));
+        let pairs = w.contacts.pairs.clone();
+        assert!(pairs.len() > 3 * CHUNK, "{} candidate pairs", pairs.len());
+        let mut rng = Rng::new(5);
+        let shear0: Vec<Vec3> = pairs
+            .iter()
+            .map(|_| match rng.next_u64() % 3 {
+                0 => Vec3::zeros(),
+                1 => Vec3::new(
+                    rng.range(-5.0, 5.0),
+                    rng.range(-5.0, 5.0),
+                    rng.range(-5.0, 5.0),
+                ),
+                _ => Vec3::new(rng.range(-500.0, 500.0), 0.0, rng.range(-500.0, 500.0)),
+            })
+            .collect();
+        let flags0: Vec<u8> = pairs
+            .iter()
+            .map(|_| {
+                if rng.next_u64().is_multiple_of(2) {
+                    0
+                } else {
+                    LIVE | TOUCHING
+                }
+            })
+            .collect();
+        let dt = 1e-6;
+        let expected: Vec<_> = pairs
+            .iter()
+            .zip(&shear0)
+            .zip(&flags0)
+            .map(|((&p, &sh), &fl)| scalar(&w, p, sh, fl, dt))
+            .collect();
+        let (mut touching, mut slipping) = (0, 0);
+        for &(_, out, _) in &expected {
+            if let Some(o) = out {
+                touching += 1;
+                slipping += usize::from(o.friction > 0.0);
+            }
+        }
+        assert!(
+            touching > pairs.len() / 5 && slipping > 10,
+            "{touching} touching, {slipping} slipping"
+        );
+        let run = |with_avx: bool| {
+            let (mut shear, mut flags) = (shear0.clone(), flags0.clone());
+            let mut out = vec![PairForce::default(); pairs.len()];
+            for (c, ((p, o), (sh, fl))) in pairs
+                .chunks(CHUNK)
+                .zip(out.chunks_mut(CHUNK))
+                .zip(shear.chunks_mut(CHUNK).zip(flags.chunks_mut(CHUNK)))
+                .enumerate()
+            {
+                let slots = ChunkSlots {
+                    pairs: p,
+                    out: o,
+                    shear: sh,
+                    flags: fl,
+                };
+                if with_avx {
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: called only where the processor has AVX.
+                    unsafe {
+                        chunk_with_avx(&inputs, slots, c * CHUNK, dt);
+                    }
+                } else {
+                    chunk(&inputs, slots, c * CHUNK, dt);
+                }
+            }
+            (shear, out, flags)
+        };
+        let mut paths = vec![false];
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            paths.push(true);
+        }
+        for with_avx in paths {
+            let (shear, out, flags) = run(with_avx);
+            for (k, (sh, o, fl)) in expected.iter().enumerate() {
+                assert!(
+                    same(shear[k], *sh),
+                    "pair {k} (avx {with_avx}): shear {} against {}",
+                    shear[k],
+                    sh
+                );
+                assert_eq!(flags[k], *fl, "pair {k}: flags");
+                if let Some(o) = o {
+                    let got = out[k];
+                    assert!(
+                        same(got.force, o.force) && same(got.point, o.point),
+                        "pair {k}: result"
+                    );
+                    assert_eq!(
+                        got.friction.to_bits(),
+                        o.friction.to_bits(),
+                        "pair {k}: slip energy"
+                    );
+                    assert_eq!(got.depth.to_bits(), o.depth.to_bits(), "pair {k}: depth");
+                }
+            }
+        }
+    }
+}
