@@ -7,7 +7,7 @@
 //! same operations one lane after the other.
 
 use ballast_core::Vec3;
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Sub};
 
 #[cfg(target_arch = "x86_64")]
 mod imp {
@@ -60,14 +60,6 @@ mod imp {
     pub fn and(a: Raw, b: Raw) -> Raw {
         unsafe { _mm_and_pd(a, b) }
     }
-    #[inline(always)]
-    pub fn neg(a: Raw) -> Raw {
-        unsafe { _mm_xor_pd(a, _mm_set1_pd(-0.0)) }
-    }
-    #[inline(always)]
-    pub fn any(m: Raw) -> bool {
-        unsafe { _mm_movemask_pd(m) != 0 }
-    }
 }
 
 #[cfg(not(target_arch = "x86_64"))]
@@ -112,12 +104,6 @@ mod imp {
     }
     pub fn and(a: Raw, b: Raw) -> Raw {
         map2(a, b, |x, y| f64::from_bits(x.to_bits() & y.to_bits()))
-    }
-    pub fn neg(a: Raw) -> Raw {
-        [-a[0], -a[1]]
-    }
-    pub fn any(m: Raw) -> bool {
-        m[0].to_bits() != 0 || m[1].to_bits() != 0
     }
 }
 
@@ -168,48 +154,24 @@ impl M2 {
     pub fn and(self, other: Self) -> Self {
         M2(imp::and(self.0, other.0))
     }
-    /// Whether it holds in either lane.
-    #[inline(always)]
-    pub fn any(self) -> bool {
-        imp::any(self.0)
-    }
 }
 
-impl Add for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn add(self, o: F2) -> F2 {
-        F2(imp::add(self.0, o.0))
-    }
+/// `impl $op for F2` by the lane function `imp::$f`.
+macro_rules! lane_op {
+    ($op:ident, $method:ident, $f:ident) => {
+        impl $op for F2 {
+            type Output = F2;
+            #[inline(always)]
+            fn $method(self, o: F2) -> F2 {
+                F2(imp::$f(self.0, o.0))
+            }
+        }
+    };
 }
-impl Sub for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn sub(self, o: F2) -> F2 {
-        F2(imp::sub(self.0, o.0))
-    }
-}
-impl Mul for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn mul(self, o: F2) -> F2 {
-        F2(imp::mul(self.0, o.0))
-    }
-}
-impl Div for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn div(self, o: F2) -> F2 {
-        F2(imp::div(self.0, o.0))
-    }
-}
-impl Neg for F2 {
-    type Output = F2;
-    #[inline(always)]
-    fn neg(self) -> F2 {
-        F2(imp::neg(self.0))
-    }
-}
+lane_op!(Add, add, add);
+lane_op!(Sub, sub, sub);
+lane_op!(Mul, mul, mul);
+lane_op!(Div, div, div);
 
 /// A vector per lane: `x`, `y` and `z` each hold the component of both lanes.
 #[derive(Clone, Copy)]
@@ -291,28 +253,24 @@ impl V2 {
     }
 }
 
-impl Add for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn add(self, o: V2) -> V2 {
-        V2 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
+/// `impl $op for V2`, component by component.
+macro_rules! vector_op {
+    ($op:ident, $method:ident) => {
+        impl $op for V2 {
+            type Output = V2;
+            #[inline(always)]
+            fn $method(self, o: V2) -> V2 {
+                V2 {
+                    x: self.x.$method(o.x),
+                    y: self.y.$method(o.y),
+                    z: self.z.$method(o.z),
+                }
+            }
         }
-    }
+    };
 }
-impl Sub for V2 {
-    type Output = V2;
-    #[inline(always)]
-    fn sub(self, o: V2) -> V2 {
-        V2 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-}
+vector_op!(Add, add);
+vector_op!(Sub, sub);
 
 #[cfg(test)]
 mod tests {
@@ -359,12 +317,13 @@ mod tests {
         let (a, b) = (F2::new(1.0, 2.0), F2::new(3.0, 1.0));
         let m = a.gt(b);
         assert_eq!(F2::select(m, a, b).lanes(), [3.0, 2.0]);
-        assert!(m.any());
-        assert!(!m.and(b.gt(a)).any());
-        assert!(!F2::splat(f64::NAN).gt(F2::splat(0.0)).any());
-        assert_eq!(
-            (-F2::new(0.0, -2.0)).lanes()[0].to_bits(),
-            (-0.0f64).to_bits()
-        );
+        // A mask keeps or clears each lane's bits.
+        let (one, zero) = (F2::splat(1.0), F2::splat(0.0));
+        assert_eq!(F2::select(m.and(b.gt(a)), one, zero).lanes(), [0.0, 0.0]);
+        assert_eq!(F2::select(m.and(m), one, zero).lanes(), [0.0, 1.0]);
+        // NaN compares false, on either side.
+        let (nan, two) = (F2::splat(f64::NAN), F2::splat(2.0));
+        assert_eq!(F2::select(nan.gt(one), one, two).lanes(), [2.0, 2.0]);
+        assert_eq!(F2::select(one.gt(nan), one, two).lanes(), [2.0, 2.0]);
     }
 }

@@ -195,19 +195,37 @@ pub(crate) struct PairInputs<'a> {
     no_dashpots: bool,
 }
 
-#[cfg(test)]
 impl<'a> PairInputs<'a> {
-    /// A world's pair inputs (tests: the loops borrow the contacts apart).
-    pub(crate) fn of(w: &'a World) -> Self {
+    /// The pair inputs of a world, from the fields the pair loops read (borrowed apart from
+    /// its contacts, which they write).
+    fn new(
+        bodies: &'a crate::Bodies,
+        spheres: &'a crate::Spheres,
+        params: &'a [ballast_contact::PairParameters],
+        laws: &'a [Law],
+        n_materials: usize,
+    ) -> Self {
         PairInputs {
-            bodies: &w.bodies,
-            spheres: &w.spheres,
-            params: &w.pair_params,
-            laws: &w.laws,
-            n_materials: w.materials.len(),
-            all_linear: w.laws.iter().all(|l| *l == Law::Linear),
-            no_dashpots: w.pair_params.iter().all(|p| p.damping_ratio == 0.0),
+            bodies,
+            spheres,
+            params,
+            laws,
+            n_materials,
+            all_linear: laws.iter().all(|l| *l == Law::Linear),
+            no_dashpots: params.iter().all(|p| p.damping_ratio == 0.0),
         }
+    }
+
+    /// A world's pair inputs (tests, which write no contacts meanwhile).
+    #[cfg(test)]
+    pub(crate) fn of(w: &'a World) -> Self {
+        Self::new(
+            &w.bodies,
+            &w.spheres,
+            &w.pair_params,
+            &w.laws,
+            w.materials.len(),
+        )
     }
 }
 
@@ -523,15 +541,13 @@ impl World {
     pub(crate) fn compute_contact_forces(&mut self, outer: bool) -> Result<(), SolverError> {
         let dt = self.dt_s;
         let slow_dt = self.multirate.map_or(dt, |m| m.slow_dt_s(dt));
-        let inputs = PairInputs {
-            bodies: &self.bodies,
-            spheres: &self.spheres,
-            params: &self.pair_params,
-            laws: &self.laws,
-            n_materials: self.materials.len(),
-            all_linear: self.laws.iter().all(|l| *l == Law::Linear),
-            no_dashpots: self.pair_params.iter().all(|p| p.damping_ratio == 0.0),
-        };
+        let inputs = PairInputs::new(
+            &self.bodies,
+            &self.spheres,
+            &self.pair_params,
+            &self.laws,
+            self.materials.len(),
+        );
         let c = &mut self.contacts;
         c.ensure_live();
         let (n, n_fast) = (c.pairs.len(), c.n_fast.min(c.pairs.len()));

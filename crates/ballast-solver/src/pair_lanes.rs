@@ -1,13 +1,14 @@
 //! The sphere pairs of one chunk, for a world whose every pair uses the linear law without
-//! dashpots (the bench beds, and the work LIGGGHTS is compared on): first the touching test
+//! dashpots (the bench beds, the direct shear scenes, the work LIGGGHTS is compared on): first
+//! the touching test
 //! of every candidate, its outcome kept without a branch; then the touching pairs two at a
 //! time in the SSE2 lanes of `ballast_contact::lanes`.
 //!
 //! Why: the scalar code holds a three-component vector in a pair of registers, and a third of
 //! its instructions for a contact were copies, shuffles and spills; in lanes each operation
 //! serves two contacts. Each lane does the operations of the scalar path in its order, so the
-//! results are the bits of `accumulate::sphere_pairs` (tests in `ballast-contact`, and the
-//! bench's fingerprint).
+//! results are the bits of `accumulate::sphere_pairs` (tests here and in `ballast-contact`,
+//! and the bench's fingerprints).
 
 use ballast_contact::lanes::{F2, V2};
 use ballast_contact::laws::linear::force_without_dashpots_x2;
