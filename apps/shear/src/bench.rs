@@ -71,6 +71,10 @@ pub struct BenchArgs {
     /// as LIGGGHTS' `nve/sphere` and PFC3D's default, which do not; the motion is the same).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub sphere_orientation: bool,
+    /// Sweep the pairs and the bodies together where the bed allows it (`false`: the pair loop,
+    /// then the body pass; the same bits, for comparisons of speed).
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    pub sweep: bool,
     /// Also write the settled sphere bed as a LAMMPS/LIGGGHTS data file (atom_style granular).
     #[arg(long)]
     pub write_lammps: Option<PathBuf>,
@@ -457,6 +461,8 @@ struct Measure {
     seconds: f64,
     fingerprint: u64,
     rebuilds: u64,
+    /// The timed steps swept the pairs and bodies together (`World::sweeps`).
+    swept: bool,
 }
 
 fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, String> {
@@ -469,9 +475,11 @@ fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, Strin
             .build()
             .map_err(|e| e.to_string())?;
         w.sphere_orientation = args.sphere_orientation;
+        w.sweep = args.sweep;
         for _ in 0..5 {
             w.step().map_err(|e| e.to_string())?;
         }
+        let swept = w.sweeps();
         let r0 = w.rebuilds();
         let t0 = Instant::now();
         for _ in 0..args.steps {
@@ -483,6 +491,7 @@ fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, Strin
             seconds,
             fingerprint: fingerprint(&w),
             rebuilds: w.rebuilds() - r0,
+            swept,
         })
     })
 }
@@ -528,12 +537,13 @@ fn bench_bed(mut bed: Bed, args: &BenchArgs) -> Result<(), String> {
             let m = measure(&bed, args, t)?;
             let rate = (n_spheres as f64 * args.steps as f64) / m.seconds;
             println!(
-                "  round {round}: {t} thread(s): {} steps in {:.3} s = {:.3e} sphere-steps/s ({:.1} ns per sphere-step), {} rebuilds",
+                "  round {round}: {t} thread(s): {} steps in {:.3} s = {:.3e} sphere-steps/s ({:.1} ns per sphere-step), {} rebuilds{}",
                 args.steps,
                 m.seconds,
                 rate,
                 1e9 / rate,
-                m.rebuilds
+                m.rebuilds,
+                if m.swept { ", swept" } else { "" }
             );
             if best[slot].as_ref().is_none_or(|b| m.seconds < b.seconds) {
                 best[slot] = Some(m);
@@ -632,8 +642,8 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         return Err("--threads: thread counts must be ≥ 1".into());
     }
     println!(
-        "shear bench: {} timed steps per measurement, threads {:?}, {} round(s), local damping {}, sphere orientation {}",
-        args.steps, args.threads, args.rounds, args.local_damping, args.sphere_orientation
+        "shear bench: {} timed steps per measurement, threads {:?}, {} round(s), local damping {}, sphere orientation {}, sweep {}",
+        args.steps, args.threads, args.rounds, args.local_damping, args.sphere_orientation, args.sweep
     );
     if args.spheres > 0 {
         bench_bed(sphere_bed(args.spheres, args.seed), &args)?;

@@ -63,6 +63,8 @@ pub(crate) struct ChunkStats {
     worst_pair: u32,
     /// Some touching pair of the chunk carried a dashpot force or an extra moment.
     extras: bool,
+    /// Touching pairs (counted by the two-lane loop alone, for a sweep's balance).
+    pub touching: u32,
 }
 
 /// What the contacts (and gravity) of one body add up to this step.
@@ -100,15 +102,54 @@ impl SideSign {
     }
 }
 
+/// What the per-body sums read: the incidence lists, the sphere–wall results, and the
+/// results of the sphere pairs from pair `first` on (all of them, or one block's in a sweep:
+/// `sweep.rs`).
+#[derive(Clone, Copy)]
+pub(crate) struct LoadSources<'a> {
+    pub body_start: &'a [u32],
+    pub body_inc: &'a [u32],
+    pub wall_start: &'a [u32],
+    pub wall_inc: &'a [u32],
+    pub wall_out: &'a [PairOut],
+    /// The pair index of `flags[0]`, `out[0]` and `extra[0]`.
+    pub first: usize,
+    pub flags: &'a [u8],
+    pub out: &'a [PairForce],
+    pub extra: &'a [PairExtra],
+}
+
+impl ContactSet {
+    /// The per-body sums' sources over every pair.
+    pub(crate) fn load_sources(&self) -> LoadSources<'_> {
+        LoadSources {
+            body_start: &self.body_start,
+            body_inc: &self.body_inc,
+            wall_start: &self.body_wall_start,
+            wall_inc: &self.body_wall_inc,
+            wall_out: &self.wall_out,
+            first: 0,
+            flags: &self.flags,
+            out: &self.out,
+            extra: &self.extra,
+        }
+    }
+}
+
 /// Sum the touching incidences of body `k` (centre of mass `x`, weight `weight`) in list
 /// order. With `EXTRAS = false` the moments and dashpot parts are not read: the pair loop
 /// found none this step, so they are all zero.
 ///
 /// Slip energy is summed per body, then over bodies in fixed chunks: the total does not depend
 /// on which non-touching candidates the neighbour list happens to hold (restarts stay exact).
+///
+/// The callers guarantee that every sphere-pair incidence of body `k` indexes a pair of
+/// `src` (from `src.first` on, below `src.first + src.flags.len()`), and that `flags`, `out`
+/// and `extra` are equally long: over every pair by asserting
+/// `ContactSet::incidences_index_outputs`, over a block of a sweep by its plan (`sweep.rs`).
 #[inline(always)]
 pub(crate) fn body_load<const EXTRAS: bool>(
-    c: &ContactSet,
+    src: &LoadSources,
     k: usize,
     x: Vec3,
     weight: Vec3,
@@ -119,22 +160,20 @@ pub(crate) fn body_load<const EXTRAS: bool>(
         dashpot: (Vec3::zeros(), Vec3::zeros()),
         slip: 0.0,
     };
-    for &e in &c.body_inc[c.body_start[k] as usize..c.body_start[k + 1] as usize] {
-        let p = (e & !SIDE_J) as usize;
-        // SAFETY: every incidence is the index of a pair of `c.pairs`
-        // (`ContactSet::rebuild_incidence`), and `flags`, `out` and `extra` are as long as
-        // that list: the callers assert `ContactSet::incidences_index_outputs` before the
-        // body sums. `flags` is dense.
-        let flags = unsafe { *c.flags.get_unchecked(p) };
+    for &e in &src.body_inc[src.body_start[k] as usize..src.body_start[k + 1] as usize] {
+        let p = (e & !SIDE_J) as usize - src.first;
+        // SAFETY: `p` indexes `flags`, `out` and `extra`, as the callers guarantee (above).
+        // `flags` is dense.
+        let flags = unsafe { *src.flags.get_unchecked(p) };
         if flags & TOUCHING == 0 {
             continue;
         }
-        let o = unsafe { c.out.get_unchecked(p) };
+        let o = unsafe { src.out.get_unchecked(p) };
         let side = side_sign(e);
         let fk = side.apply(o.force);
         l.force += fk;
         if EXTRAS && flags & EXTRA != 0 {
-            let xp = unsafe { c.extra.get_unchecked(p) };
+            let xp = unsafe { src.extra.get_unchecked(p) };
             let (mk, dk) = (side.apply(xp.moment), side.apply(xp.damp_force));
             l.torque += (o.point - x).cross(&fk) + mk;
             l.dashpot.0 += dk;
@@ -144,8 +183,8 @@ pub(crate) fn body_load<const EXTRAS: bool>(
         }
         l.slip += 0.5 * o.friction;
     }
-    for &e in &c.body_wall_inc[c.body_wall_start[k] as usize..c.body_wall_start[k + 1] as usize] {
-        let o = &c.wall_out[e as usize];
+    for &e in &src.wall_inc[src.wall_start[k] as usize..src.wall_start[k + 1] as usize] {
+        let o = &src.wall_out[e as usize];
         if !o.active {
             continue;
         }
@@ -181,9 +220,93 @@ fn body_arrays(b: &crate::Bodies) -> usize {
     n
 }
 
+/// The velocities, spins and centres of mass of the bodies, as the two-lane pair loop reads
+/// them: through pointers, so that a sweep (`sweep.rs`) can advance other bodies meanwhile,
+/// through the same pointers.
+#[derive(Clone, Copy)]
+pub(crate) struct BodyKinematics<'a> {
+    vel: *const Vec3,
+    omega: *const Vec3,
+    pos: *const Vec3,
+    len: usize,
+    _bodies: std::marker::PhantomData<&'a [Vec3]>,
+}
+
+// SAFETY: the pointers are only read, and only at bodies no thread writes meanwhile (a
+// shared borrow of the bodies, or a sweep's plan: `sweep.rs`).
+unsafe impl Send for BodyKinematics<'_> {}
+unsafe impl Sync for BodyKinematics<'_> {}
+
+impl<'a> BodyKinematics<'a> {
+    /// The bodies' arrays, borrowed.
+    fn of(b: &'a crate::Bodies) -> Self {
+        let n = body_arrays(b);
+        BodyKinematics {
+            vel: b.vel.as_ptr(),
+            omega: b.omega.as_ptr(),
+            pos: b.pos.as_ptr(),
+            len: n,
+            _bodies: std::marker::PhantomData,
+        }
+    }
+
+    /// Arrays of `len` bodies at `vel`, `omega` and `pos`.
+    ///
+    /// # Safety
+    /// The three point at `len` valid values each, for `'a`, and no body is written while
+    /// a pair loop may read it.
+    pub(crate) unsafe fn from_raw(
+        vel: *const Vec3,
+        omega: *const Vec3,
+        pos: *const Vec3,
+        len: usize,
+    ) -> Self {
+        BodyKinematics {
+            vel,
+            omega,
+            pos,
+            len,
+            _bodies: std::marker::PhantomData,
+        }
+    }
+
+    /// The number of bodies.
+    #[inline(always)]
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Velocity, spin and centre of mass of body `k`.
+    ///
+    /// # Safety
+    /// `k < self.len()`.
+    #[inline(always)]
+    pub(crate) unsafe fn get_unchecked(&self, k: usize) -> (Vec3, Vec3, Vec3) {
+        (*self.vel.add(k), *self.omega.add(k), *self.pos.add(k))
+    }
+}
+
+/// [`PairInputs::new`] of a world's fields (a macro, so that the borrow is of those fields
+/// alone and the caller can still write the contacts).
+macro_rules! pair_inputs {
+    ($w:expr) => {
+        $crate::accumulate::PairInputs::new(
+            &$w.bodies,
+            &$w.spheres,
+            &$w.pair_params,
+            &$w.laws,
+            $w.materials.len(),
+        )
+    };
+}
+pub(crate) use pair_inputs;
+
 /// What the pair loops need of the world, borrowed once.
 pub(crate) struct PairInputs<'a> {
     pub bodies: &'a crate::Bodies,
+    /// What the two-lane loop reads of the bodies (`BodyKinematics::of(bodies)` unless a
+    /// sweep's).
+    pub kin: BodyKinematics<'a>,
     pub spheres: &'a crate::Spheres,
     pub params: &'a [ballast_contact::PairParameters],
     laws: &'a [ballast_contact::Law],
@@ -198,7 +321,7 @@ pub(crate) struct PairInputs<'a> {
 impl<'a> PairInputs<'a> {
     /// The pair inputs of a world, from the fields the pair loops read (borrowed apart from
     /// its contacts, which they write).
-    fn new(
+    pub(crate) fn new(
         bodies: &'a crate::Bodies,
         spheres: &'a crate::Spheres,
         params: &'a [ballast_contact::PairParameters],
@@ -207,6 +330,7 @@ impl<'a> PairInputs<'a> {
     ) -> Self {
         PairInputs {
             bodies,
+            kin: BodyKinematics::of(bodies),
             spheres,
             params,
             laws,
@@ -216,16 +340,21 @@ impl<'a> PairInputs<'a> {
         }
     }
 
+    /// A world's pair inputs, with the bodies read through `kin` (a sweep's pointers).
+    pub(crate) fn with_kinematics(mut self, kin: BodyKinematics<'a>) -> Self {
+        self.kin = kin;
+        self
+    }
+
+    /// Whether the pairs go two at a time in lanes (`pair_lanes.rs`).
+    pub(crate) fn in_lanes(&self) -> bool {
+        self.all_linear && self.no_dashpots
+    }
+
     /// A world's pair inputs (tests, which write no contacts meanwhile).
     #[cfg(test)]
     pub(crate) fn of(w: &'a World) -> Self {
-        Self::new(
-            &w.bodies,
-            &w.spheres,
-            &w.pair_params,
-            &w.laws,
-            w.materials.len(),
-        )
+        pair_inputs!(w)
     }
 }
 
@@ -243,9 +372,9 @@ fn fold_stats(stats: &[ChunkStats]) -> (f64, u32, bool) {
 }
 
 /// Pairs `range` of a list, each evaluated over the time `dt` since its last evaluation.
-struct Span {
-    range: std::ops::Range<usize>,
-    dt: f64,
+pub(crate) struct Span {
+    pub range: std::ops::Range<usize>,
+    pub dt: f64,
 }
 
 impl Span {
@@ -286,6 +415,25 @@ impl PairInputs<'_> {
 }
 
 impl ChunkStats {
+    /// Fold in the stats of the chunks that follow this one's: the worst is the first pair of
+    /// the largest fraction, as [`fold_stats`] finds it.
+    #[inline]
+    pub(crate) fn then(self, later: ChunkStats) -> ChunkStats {
+        let mut st = if later.worst_fraction > self.worst_fraction {
+            later
+        } else {
+            self
+        };
+        st.extras = self.extras | later.extras;
+        st.touching = self.touching + later.touching;
+        st
+    }
+
+    /// `(worst overlap fraction, its pair, extras)`, as [`fold_stats`] gives them.
+    pub(crate) fn worst(&self) -> (f64, u32, bool) {
+        (self.worst_fraction, self.worst_pair, self.extras)
+    }
+
     /// Book touching pair `slot`: whether it has extra parts, and its overlap `depth` as a
     /// fraction of the radius `radius`. The fraction is divided out only for a pair that may
     /// beat the worst so far; the test before it errs on the side of dividing, so the result
@@ -483,7 +631,7 @@ fn sphere_pairs_of<const ALL_LINEAR: bool>(
 }
 
 /// The sphere–wall pairs of `span`, against `walls`.
-fn wall_pairs(
+pub(crate) fn wall_pairs(
     w: &PairInputs,
     walls: &[crate::Wall],
     c: &mut ContactSet,
@@ -541,13 +689,7 @@ impl World {
     pub(crate) fn compute_contact_forces(&mut self, outer: bool) -> Result<(), SolverError> {
         let dt = self.dt_s;
         let slow_dt = self.multirate.map_or(dt, |m| m.slow_dt_s(dt));
-        let inputs = PairInputs::new(
-            &self.bodies,
-            &self.spheres,
-            &self.pair_params,
-            &self.laws,
-            self.materials.len(),
-        );
+        let inputs = pair_inputs!(self);
         let c = &mut self.contacts;
         c.ensure_live();
         let (n, n_fast) = (c.pairs.len(), c.n_fast.min(c.pairs.len()));
@@ -593,10 +735,14 @@ impl World {
         }
         // The slow contacts' dashpot forces and moments act until they are evaluated again.
         extras |= scratch.slow_extras;
-        let (s, c) = (&self.spheres, &self.contacts);
-
         self.scratch.extras = extras;
+        self.check_overlap(worst)
+    }
 
+    /// Stop when the worst overlap of the step, `(fraction of the radius, pair, whether a
+    /// wall pair)`, passes `max_overlap_fraction`, naming the pair.
+    pub(crate) fn check_overlap(&self, worst: (f64, u32, bool)) -> Result<(), SolverError> {
+        let (s, c) = (&self.spheres, &self.contacts);
         if worst.0 > self.max_overlap_fraction {
             let message = if worst.2 {
                 let (si, w) = c.wall_pairs[worst.1 as usize];
@@ -645,6 +791,7 @@ impl World {
         let g = self.gravity_m_s2;
         let c = &self.contacts;
         assert!(c.incidences_index_outputs(), "contact lists out of step");
+        let src = c.load_sources();
         let b = &mut self.bodies;
         let (pos, mass) = (&b.pos, &b.mass);
         let n = b.len();
@@ -668,7 +815,7 @@ impl World {
                 let mut slip = 0.0;
                 for i in 0..force.len() {
                     let k = base + i;
-                    let l = body_load::<EXTRAS>(c, k, pos[k], g * mass[k]);
+                    let l = body_load::<EXTRAS>(&src, k, pos[k], g * mass[k]);
                     force[i] = l.force;
                     torque[i] = l.torque;
                     damp[i] = l.dashpot;
@@ -730,25 +877,25 @@ mod tests {
             damp_force: Vec3::new(0.5, 0.0, 0.0),
         };
         c.flags[0] = LIVE | TOUCHING;
-        let on_j = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        let on_j = body_load::<true>(&c.load_sources(), 1, Vec3::zeros(), Vec3::zeros());
         assert_eq!(on_j.force, f);
         assert_eq!(on_j.torque, point.cross(&f));
         assert_eq!(on_j.dashpot, (Vec3::zeros(), Vec3::zeros()));
         assert_eq!(on_j.slip, 1.0);
         c.flags[0] |= EXTRA;
-        let on_j = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
-        let on_i = body_load::<true>(&c, 0, Vec3::zeros(), Vec3::zeros());
+        let on_j = body_load::<true>(&c.load_sources(), 1, Vec3::zeros(), Vec3::zeros());
+        let on_i = body_load::<true>(&c.load_sources(), 0, Vec3::zeros(), Vec3::zeros());
         assert_eq!(on_j.torque, point.cross(&f) + Vec3::new(5.0, 6.0, 7.0));
         assert_eq!(on_j.dashpot.0, Vec3::new(0.5, 0.0, 0.0));
         assert_eq!(on_i.force, -f);
         assert_eq!(on_i.torque, -(point.cross(&f) + Vec3::new(5.0, 6.0, 7.0)));
         assert_eq!(on_i.dashpot.0, Vec3::new(-0.5, 0.0, 0.0));
         // Without `EXTRAS` (no pair had extra parts this step) they are not read at all.
-        let plain = body_load::<false>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        let plain = body_load::<false>(&c.load_sources(), 1, Vec3::zeros(), Vec3::zeros());
         assert_eq!(plain.torque, point.cross(&f));
         // A pair that no longer touches adds nothing, whatever its slots hold.
         c.flags[0] = LIVE;
-        let gone = body_load::<true>(&c, 1, Vec3::zeros(), Vec3::zeros());
+        let gone = body_load::<true>(&c.load_sources(), 1, Vec3::zeros(), Vec3::zeros());
         assert_eq!(gone.force, Vec3::zeros());
         assert_eq!(gone.slip, 0.0);
     }

@@ -130,6 +130,7 @@ impl World {
             bonds: s.bonds,
             applied_is_unbalanced: false,
             multirate: s.multirate,
+            sweep: true,
         };
         w.contacts.restore_outputs();
         w.update_sphere_positions();

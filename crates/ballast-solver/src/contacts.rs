@@ -156,6 +156,10 @@ pub(crate) struct ContactSet {
     /// Not saved (a restored set rebuilds its incidences), so 0 until then.
     #[serde(skip)]
     incidence_pairs: usize,
+    /// How the pairs meet the body chunks, for one sweep over pairs and bodies (`sweep.rs`);
+    /// built with the incidences, `None` where the lists are not in the order it needs.
+    #[serde(skip)]
+    pub sweep: Option<SweepPlan>,
     #[serde(skip)]
     scratch_hist: Vec<ContactHistory>,
     #[serde(skip)]
@@ -191,6 +195,7 @@ impl Default for ContactSet {
             body_wall_inc: Vec::new(),
             pair_spheres: usize::MAX,
             incidence_pairs: 0,
+            sweep: None,
             scratch_hist: Vec::new(),
             scratch_vec: Vec::new(),
             scratch_pairs: Vec::new(),
@@ -264,6 +269,8 @@ impl ContactSet {
             .extend((0..n_fast).map(|k| live_flag(self.shear_n[k], self.rolling_n_m[k])));
         self.flags.extend(carry.iter().map(|c| c.2));
         std::mem::swap(&mut self.pairs, &mut self.scratch_pairs);
+        // A plan holds only for the list it was built from (`rebuild_incidence`).
+        self.sweep = None;
         self.n_fast = n_fast;
     }
 
@@ -284,6 +291,7 @@ impl ContactSet {
         self.slow_sphere = slow_sphere;
         self.n_fast = e.partition_point(|x| x.1 .1 < slow_sphere);
         self.pairs = e.iter().map(|x| x.1).collect();
+        self.sweep = None;
         self.shear_n = e.iter().map(|x| self.shear_n[x.0]).collect();
         self.rolling_n_m = e.iter().map(|x| self.rolling_n_m[x.0]).collect();
         self.out = e.iter().map(|x| self.out[x.0]).collect();
@@ -390,6 +398,7 @@ impl ContactSet {
     /// Rebuild both incidence lists from the pair lists.
     pub fn rebuild_incidence(&mut self, sphere_body: &[u32], n_bodies: usize) {
         self.incidence_pairs = self.pairs.len();
+        self.sweep = SweepPlan::new(&self.pairs, sphere_body, n_bodies);
         build_csr(
             n_bodies,
             self.pairs.iter().enumerate().flat_map(|(k, &(a, b))| {
@@ -410,6 +419,63 @@ impl ContactSet {
             &mut self.body_wall_start,
             &mut self.body_wall_inc,
         );
+    }
+}
+
+/// How the sphere pairs fall on the chunks of the body pass (`accumulate::body_chunk`), where
+/// the pairs are sorted by their first sphere and the spheres by body: the pairs whose first
+/// body is in chunk `c` are then `first_pair[c]..first_pair[c + 1]`, and every pair of them
+/// has its second body at or after its first.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct SweepPlan {
+    /// Bodies per chunk.
+    pub chunk_len: usize,
+    /// Per chunk, and one past the last: the first pair whose first body is in that chunk or
+    /// later.
+    pub first_pair: Vec<u32>,
+    /// Per chunk: the first body of the pairs whose second body is in it, the earliest
+    /// (`u32::MAX` where none). A block of chunks that starts after it cannot move that chunk
+    /// before an earlier block's pairs are done (`sweep.rs`).
+    pub earliest_reach: Vec<u32>,
+    /// The length of the pair list it was built for.
+    pub pairs: usize,
+}
+
+impl SweepPlan {
+    /// The plan of `pairs` over the bodies of `sphere_body`, or `None` when the lists are not
+    /// in its order (multi-rate stepping sorts its slow pairs last).
+    fn new(pairs: &[(u32, u32)], sphere_body: &[u32], n_bodies: usize) -> Option<Self> {
+        let body = |s: u32| sphere_body[s as usize];
+        let ordered = sphere_body.windows(2).all(|w| w[0] <= w[1])
+            && pairs.windows(2).all(|w| w[0].0 <= w[1].0)
+            && pairs.iter().all(|&(i, j)| i < j);
+        if !ordered || n_bodies == 0 {
+            return None;
+        }
+        let chunk_len = crate::accumulate::body_chunk(n_bodies, sphere_body.len());
+        let n_chunks = n_bodies.div_ceil(chunk_len);
+        if pairs.iter().any(|&(_, j)| body(j) as usize >= n_bodies) {
+            return None;
+        }
+        let mut first_pair = Vec::with_capacity(n_chunks + 1);
+        let mut p = 0;
+        for c in 0..n_chunks {
+            first_pair.push(p as u32);
+            let end = ((c + 1) * chunk_len).min(n_bodies) as u32;
+            p += pairs[p..].partition_point(|&(i, _)| body(i) < end);
+        }
+        first_pair.push(p as u32);
+        let mut earliest_reach = vec![u32::MAX; n_chunks];
+        for &(i, j) in pairs {
+            let c = body(j) as usize / chunk_len;
+            earliest_reach[c] = earliest_reach[c].min(body(i));
+        }
+        Some(SweepPlan {
+            chunk_len,
+            first_pair,
+            earliest_reach,
+            pairs: pairs.len(),
+        })
     }
 }
 
@@ -509,6 +575,39 @@ fn carried_slots<E, O: Ord>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The plan of a small list: which pairs each body chunk starts, and how early a pair
+    /// reaching each chunk starts; none for lists out of its order.
+    #[test]
+    fn sweep_plan_of_a_small_list() {
+        // 40 spheres; spheres 30 and 31 make one body (clump), so 39 bodies in chunks of 8.
+        let sphere_body: Vec<u32> = (0..40u32)
+            .map(|s| if s <= 30 { s } else { s - 1 })
+            .collect();
+        assert_eq!(crate::accumulate::body_chunk(39, 40), 8);
+        let pairs = [
+            (0, 1),
+            (0, 20),
+            (3, 9),
+            (9, 10),
+            (12, 38),
+            (17, 18),
+            (31, 39),
+        ];
+        let plan = SweepPlan::new(&pairs, &sphere_body, 39).expect("ordered lists");
+        assert_eq!(plan.chunk_len, 8);
+        // Chunks 0..8, 8..16, 16..24, 24..32, 32..39 (bodies); pair (31, 39) is of body 30.
+        assert_eq!(plan.first_pair, [0, 3, 5, 6, 7, 7]);
+        // Body 20 (chunk 2) is reached from body 0, body 9 (chunk 1) from 3, body 37 (sphere
+        // 38, chunk 4) from 12 and body 38 from body 30 (sphere 31).
+        assert_eq!(plan.earliest_reach, [0, 3, 0, u32::MAX, 12]);
+        assert_eq!(plan.pairs, pairs.len());
+        // Out of order: pairs not sorted by first sphere, or spheres not sorted by body.
+        assert!(SweepPlan::new(&[(3, 4), (1, 2)], &sphere_body, 39).is_none());
+        let mut shuffled = sphere_body.clone();
+        shuffled.swap(4, 5);
+        assert!(SweepPlan::new(&pairs, &shuffled, 39).is_none());
+    }
 
     #[test]
     fn history_follows_its_pair() {

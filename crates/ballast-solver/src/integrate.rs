@@ -11,7 +11,7 @@
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
 
-use crate::accumulate::{body_chunk, body_load};
+use crate::accumulate::{body_chunk, body_load, LoadSources};
 use crate::{SolverError, World};
 
 #[inline]
@@ -161,9 +161,10 @@ pub(crate) struct BodyChunk {
 }
 
 /// What is the same for every body in one step.
-struct Motion {
+#[derive(Clone, Copy)]
+pub(crate) struct Motion {
     dt: f64,
-    alpha: f64,
+    pub alpha: f64,
     /// The motion local damping damps against (`None`: the world frame).
     reference: Option<crate::DampingReference>,
     domain: Option<(Vec3, Vec3)>,
@@ -318,6 +319,22 @@ impl World {
         }
     }
 
+    /// The motions of a step: of the fast bodies, and of the slow ones of a multi-rate world.
+    pub(crate) fn motions(&self) -> (Motion, Motion) {
+        let motion = Motion {
+            dt: self.dt_s,
+            alpha: self.local_damping,
+            reference: self.damping_reference,
+            domain: self.domain_m,
+            sphere_turn: self.sphere_orientation,
+        };
+        let slow_motion = Motion {
+            dt: self.multirate.map_or(self.dt_s, |m| m.slow_dt_s(self.dt_s)),
+            ..motion
+        };
+        (motion, slow_motion)
+    }
+
     /// The body pass. `SUM_LOADS`: sum each body's load here (and store it in
     /// `bodies.force`/`torque`) instead of reading it from there. `DASHPOTS`: some contact
     /// carried a dashpot force or an extra moment this step, so both are summed and the
@@ -328,21 +345,7 @@ impl World {
         active: usize,
         first_slow: usize,
     ) -> Result<(), SolverError> {
-        let motion = Motion {
-            dt: self.dt_s,
-            alpha: self.local_damping,
-            reference: self.damping_reference,
-            domain: self.domain_m,
-            sphere_turn: self.sphere_orientation,
-        };
-        let slow_motion = Motion {
-            dt: self.multirate.map_or(self.dt_s, |m| m.slow_dt_s(self.dt_s)),
-            alpha: self.local_damping,
-            reference: self.damping_reference,
-            domain: self.domain_m,
-            sphere_turn: self.sphere_orientation,
-        };
-        let g = self.gravity_m_s2;
+        let (motion, slow_motion) = self.motions();
         // `advance` stores the applied load exactly when it damps.
         let stores_applied = motion.alpha > 0.0;
         self.applied_is_unbalanced = !stores_applied;
@@ -352,14 +355,24 @@ impl World {
             !SUM_LOADS || c.incidences_index_outputs(),
             "contact lists out of step"
         );
+        let src = c.load_sources();
         let n = self.bodies.len();
         let chunk_len = body_chunk(n, self.spheres.len());
         let b = &mut self.bodies;
         let sums = &mut self.scratch.body_chunks;
         sums.clear();
         sums.resize(active.div_ceil(chunk_len), BodyChunk::default());
-        let damp = &self.scratch.damp;
-        let (mass, inertia, iso, fixed) = (&b.mass, &b.inertia, &b.isotropic, &b.fixed);
+        let pass = PassInputs {
+            motion,
+            slow_motion,
+            first_slow,
+            g: self.gravity_m_s2,
+            mass: &b.mass,
+            inertia: &b.inertia,
+            iso: &b.isotropic,
+            fixed: &b.fixed,
+            damp: &self.scratch.damp,
+        };
         (
             b.pos[..active].par_chunks_mut(chunk_len),
             b.vel[..active].par_chunks_mut(chunk_len),
@@ -374,66 +387,33 @@ impl World {
             .into_par_iter()
             .enumerate()
             .for_each(|(chunk, (x, v, w, q, force, torque, af, at, sums_out))| {
-                let base = chunk * chunk_len;
-                // The chunk's slices of the per-body constants, as long as `x`: indexed by
-                // `i` below without a bounds check each.
-                let n = x.len();
-                let (mass, inertia) = (&mass[base..][..n], &inertia[base..][..n]);
-                let (iso, fixed) = (&iso[base..][..n], &fixed[base..][..n]);
-                let (v, w, q) = (&mut v[..n], &mut w[..n], &mut q[..n]);
-                let (force, torque) = (&mut force[..n], &mut torque[..n]);
-                let (af, at) = (&mut af[..n], &mut at[..n]);
-                // Kept local and stored once: neighbouring chunks' sums share cache lines.
-                let mut sums = BodyChunk::default();
-                for i in 0..n {
-                    let k = base + i;
-                    let dashpot = if SUM_LOADS {
-                        let l = body_load::<DASHPOTS>(c, k, x[i], g * mass[i]);
-                        force[i] = l.force;
-                        torque[i] = l.torque;
-                        sums.slip += l.slip;
-                        DASHPOTS.then_some(l.dashpot)
-                    } else {
-                        DASHPOTS.then(|| damp[k])
-                    };
-                    let state = BodyState {
-                        x: &mut x[i],
-                        v: &mut v[i],
-                        w: &mut w[i],
-                        q: &mut q[i],
-                        applied_f: &mut af[i],
-                        applied_t: &mut at[i],
-                    };
-                    let d = advance(
-                        if k < first_slow {
-                            &motion
-                        } else {
-                            &slow_motion
-                        },
-                        state,
-                        mass[i],
-                        &inertia[i],
-                        iso[i],
-                        fixed[i],
-                        &force[i],
-                        &torque[i],
-                        dashpot,
-                    );
-                    // A bad body poisons the chunk's sum; remember the first one for the message.
-                    if d.is_nan() && sums.bad.is_none() {
-                        sums.bad = Some(k as u32);
-                    }
-                    sums.dissipated += d;
-                }
-                *sums_out = sums;
+                let state = ChunkState {
+                    x,
+                    v,
+                    w,
+                    q,
+                    force,
+                    torque,
+                    af,
+                    at,
+                };
+                *sums_out =
+                    advance_chunk::<SUM_LOADS, DASHPOTS>(&pass, &src, chunk * chunk_len, state);
             });
+        self.finish_body_pass(SUM_LOADS)
+    }
+
+    /// Book the body pass's chunk sums (`scratch.body_chunks`: the slip energy with
+    /// `book_slip`, and the damping work), or stop on the first bad body.
+    pub(crate) fn finish_body_pass(&mut self, book_slip: bool) -> Result<(), SolverError> {
+        let sums = &self.scratch.body_chunks;
         let (mut slip, mut dissipated, mut bad) = (0.0, 0.0, None);
         for s in sums.iter() {
             slip += s.slip;
             dissipated += s.dissipated;
             bad = bad.or(s.bad);
         }
-        if SUM_LOADS {
+        if book_slip {
             self.ledger.friction_dissipated_j += slip;
         }
         if bad.is_some() || dissipated.is_nan() {
@@ -456,6 +436,107 @@ impl World {
         self.ledger.damping_dissipated_j += dissipated;
         Ok(())
     }
+}
+
+/// The state of the bodies of one chunk of the body pass, all as long as `x`.
+pub(crate) struct ChunkState<'a> {
+    pub x: &'a mut [Vec3],
+    pub v: &'a mut [Vec3],
+    pub w: &'a mut [Vec3],
+    pub q: &'a mut [Quat],
+    pub force: &'a mut [Vec3],
+    pub torque: &'a mut [Vec3],
+    pub af: &'a mut [Vec3],
+    pub at: &'a mut [Vec3],
+}
+
+/// What every chunk of one body pass reads besides its state (the per-body arrays whole).
+pub(crate) struct PassInputs<'a> {
+    pub motion: Motion,
+    pub slow_motion: Motion,
+    /// The first body moved by `slow_motion`.
+    pub first_slow: usize,
+    pub g: Vec3,
+    pub mass: &'a [f64],
+    pub inertia: &'a [Vec3],
+    pub iso: &'a [bool],
+    pub fixed: &'a [bool],
+    /// Dashpot parts summed before the pass (read with `DASHPOTS` and not `SUM_LOADS`).
+    pub damp: &'a [(Vec3, Vec3)],
+}
+
+/// Advance the bodies `base..` of one chunk (see `World::body_pass` for `SUM_LOADS` and
+/// `DASHPOTS`; with `SUM_LOADS` their loads come from `src`). Returns the chunk's sums, in
+/// body order.
+#[inline(always)]
+pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
+    pass: &PassInputs,
+    src: &LoadSources,
+    base: usize,
+    state: ChunkState,
+) -> BodyChunk {
+    let ChunkState {
+        x,
+        v,
+        w,
+        q,
+        force,
+        torque,
+        af,
+        at,
+    } = state;
+    // The chunk's slices of the per-body constants, as long as `x`: indexed by `i` below
+    // without a bounds check each.
+    let n = x.len();
+    let (mass, inertia) = (&pass.mass[base..][..n], &pass.inertia[base..][..n]);
+    let (iso, fixed) = (&pass.iso[base..][..n], &pass.fixed[base..][..n]);
+    let (v, w, q) = (&mut v[..n], &mut w[..n], &mut q[..n]);
+    let (force, torque) = (&mut force[..n], &mut torque[..n]);
+    let (af, at) = (&mut af[..n], &mut at[..n]);
+    let g = pass.g;
+    // Kept local and stored once: neighbouring chunks' sums share cache lines.
+    let mut sums = BodyChunk::default();
+    for i in 0..n {
+        let k = base + i;
+        let dashpot = if SUM_LOADS {
+            let l = body_load::<DASHPOTS>(src, k, x[i], g * mass[i]);
+            force[i] = l.force;
+            torque[i] = l.torque;
+            sums.slip += l.slip;
+            DASHPOTS.then_some(l.dashpot)
+        } else {
+            DASHPOTS.then(|| pass.damp[k])
+        };
+        let state = BodyState {
+            x: &mut x[i],
+            v: &mut v[i],
+            w: &mut w[i],
+            q: &mut q[i],
+            applied_f: &mut af[i],
+            applied_t: &mut at[i],
+        };
+        let d = advance(
+            if k < pass.first_slow {
+                &pass.motion
+            } else {
+                &pass.slow_motion
+            },
+            state,
+            mass[i],
+            &inertia[i],
+            iso[i],
+            fixed[i],
+            &force[i],
+            &torque[i],
+            dashpot,
+        );
+        // A bad body poisons the chunk's sum; remember the first one for the message.
+        if d.is_nan() && sums.bad.is_none() {
+            sums.bad = Some(k as u32);
+        }
+        sums.dissipated += d;
+    }
+    sums
 }
 
 #[cfg(test)]

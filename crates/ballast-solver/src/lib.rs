@@ -43,6 +43,9 @@ pub mod multirate;
 mod pair_lanes;
 pub mod scene;
 mod snapshot;
+mod sweep;
+#[cfg(test)]
+mod test_scenes;
 pub mod timestep;
 mod walls;
 mod world;

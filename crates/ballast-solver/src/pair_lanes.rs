@@ -39,7 +39,7 @@ type Gathered = (
 
 #[inline(always)]
 fn gather(w: &PairInputs, (i, j): (u32, u32)) -> Gathered {
-    let (s, b) = (w.spheres, w.bodies);
+    let s = w.spheres;
     let (i, j) = (i as usize, j as usize);
     // SAFETY: i, j < the sphere count, the length of every sphere array (checked by the
     // caller: the pair list against the spheres, the arrays against each other).
@@ -51,24 +51,25 @@ fn gather(w: &PairInputs, (i, j): (u32, u32)) -> Gathered {
             *s.material.get_unchecked(j) as usize,
         )
     };
-    let nb = b.vel.len();
+    let nb = w.kin.len();
     assert!(
         bi < nb && bj < nb,
         "sphere of a body beyond the {nb} bodies"
     );
     let p = &w.params[mi * w.n_materials + mj];
-    // SAFETY: i, j as above; bi, bj < nb, the length of the three body arrays (checked by
-    // the caller).
+    // SAFETY: i, j as above; bi, bj < nb, the number of bodies `w.kin` reads.
     unsafe {
+        let (vel_i, omega_i, pos_i) = w.kin.get_unchecked(bi);
+        let (vel_j, omega_j, pos_j) = w.kin.get_unchecked(bj);
         (
             (*s.radius.get_unchecked(i), *s.radius.get_unchecked(j)),
             (
                 Vec3::from(*s.pos.get_unchecked(i)),
                 Vec3::from(*s.pos.get_unchecked(j)),
             ),
-            (*b.vel.get_unchecked(bi), *b.vel.get_unchecked(bj)),
-            (*b.omega.get_unchecked(bi), *b.omega.get_unchecked(bj)),
-            (*b.pos.get_unchecked(bi), *b.pos.get_unchecked(bj)),
+            (vel_i, vel_j),
+            (omega_i, omega_j),
+            (pos_i, pos_j),
             (p.kn_n_m, p.ks_n_m, p.friction),
         )
     }
@@ -115,7 +116,7 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
         n <= CHUNK && out.len() == n && shear.len() == n && flags.len() == n,
         "chunk slots of different lengths"
     );
-    let (s, b) = (w.spheres, w.bodies);
+    let s = w.spheres;
     let (radius, pos) = (s.radius.as_slice(), s.pos.as_slice());
     let mut touching = [0u16; CHUNK];
     let mut n_touching = 0;
@@ -147,11 +148,6 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
             flags[k] = 0;
         }
     }
-    let nb = b.vel.len();
-    assert!(
-        b.omega.len() == nb && b.pos.len() == nb,
-        "body arrays of different lengths"
-    );
     assert!(
         s.body.len() == radius.len() && s.material.len() == radius.len(),
         "sphere arrays of different lengths"
@@ -197,19 +193,20 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
         }
         t += 2;
     }
+    st.touching = n_touching as u32;
     st
 }
 
 #[cfg(test)]
 mod tests {
-    use std::sync::Arc;
 
     use ballast_contact::laws::linear::LinearLaw;
     use ballast_contact::narrow::sphere_sphere;
     use ballast_contact::{ContactHistory, ContactKinematics, ContactLaw};
-    use ballast_core::{ClumpTemplate, Material, Quat, Rng, Vec3};
+    use ballast_core::{Quat, Rng, Vec3};
 
     use super::*;
+    use crate::test_scenes::{jitter, sphere_pair, undamped};
     use crate::{BodyDef, World, WorldBuilder};
 
     /// Spheres of two materials and a few clumps, packed closer than their diameters so that
@@ -217,32 +214,12 @@ mod tests {
     fn world() -> World {
         let mut rng = Rng::new(11);
         let mut b = WorldBuilder::default();
-        let material = |name: &str, kn: f64, ks: f64, mu: f64| Material {
-            name: name.into(),
-            density_kg_m3: 2650.0,
-            kn_n_m: kn,
-            ks_n_m: ks,
-            friction: mu,
-            damping_ratio: 0.0,
-            rolling_friction: 0.0,
-            adhesion_j_m2: 0.0,
-        };
-        let rock = b.material(material("rock", 2e7, 1e7, 0.5));
-        let soft = b.material(material("soft", 3e6, 0.0, 0.3));
-        let template = Arc::new(
-            ClumpTemplate::from_spheres(
-                "pair",
-                &[([-3e-3, 0.0, 0.0], 4e-3), ([3e-3, 0.0, 0.0], 4e-3)],
-            )
-            .with_union_mass_properties(32),
-        );
+        let rock = b.material(undamped("rock", 2e7, 1e7, 0.5));
+        let soft = b.material(undamped("soft", 3e6, 0.0, 0.3));
+        let template = sphere_pair(3e-3, 4e-3);
         for k in 0..1500 {
             let c = Vec3::new((k % 12) as f64, ((k / 12) % 12) as f64, (k / 144) as f64) * 9e-3
-                + Vec3::new(
-                    rng.range(-1e-3, 1e-3),
-                    rng.range(-1e-3, 1e-3),
-                    rng.range(-1e-3, 1e-3),
-                );
+                + jitter(&mut rng, 1e-3);
             let mut def = if k % 10 == 3 {
                 let q = Quat::from_euler_angles(rng.range(0.0, 3.0), rng.range(0.0, 3.0), 0.0);
                 BodyDef::clump(template.clone(), rock, c, q)

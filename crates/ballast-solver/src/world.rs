@@ -174,6 +174,7 @@ impl WorldBuilder {
             bonds: BondSet::default(),
             applied_is_unbalanced: false,
             multirate: None,
+            sweep: true,
         };
         world.update_sphere_positions();
         world.update_contact_lists(true);
@@ -221,6 +222,10 @@ pub(crate) struct Scratch {
     pub extras: bool,
     /// Some slow contact of a multi-rate world carried one at its last evaluation.
     pub slow_extras: bool,
+    /// Touching pairs per body chunk at the last sweep (`sweep.rs`), to balance the next.
+    pub sweep_touching: Vec<u32>,
+    /// The blocks of the last sweep (first chunk of each, and the end).
+    pub sweep_bounds: Vec<usize>,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -267,6 +272,11 @@ pub struct World {
     /// it, so positions, velocities and spins are the same to the bit either way. Clumps
     /// always turn.
     pub sphere_orientation: bool,
+    /// Sweep the pairs and the bodies together, a chunk of bodies at a time, where the world
+    /// allows it (no bonds, one rate, the linear law without dashpots): on by default. The
+    /// results are the same to the bit either way; off, the step makes the pair loop and
+    /// the body pass one after the other (for comparisons of speed).
+    pub sweep: bool,
     pub(crate) scratch: Scratch,
     pub(crate) bonds: BondSet,
     /// The last step had no local damping, so it did not store `bodies.applied_*`: the applied
@@ -311,6 +321,13 @@ impl World {
         let judged = moving == self.spheres.len();
         let stale = self.update_sphere_positions_of(moving, judged);
         self.update_contact_lists_judged(false, judged.then_some(stale));
+        if self.sweep && self.can_sweep() {
+            self.sweep_step()?;
+            self.move_walls();
+            self.step += 1;
+            self.time_s += self.dt_s;
+            return Ok(());
+        }
         self.compute_contact_forces(outer)?;
         self.sum_wall_forces();
         if self.bonds.is_empty() {

@@ -1,0 +1,636 @@
+//! One sweep over the sphere pairs and the bodies: the pairs of a chunk of bodies, then that
+//! chunk's body pass, chunk after chunk, in place of the whole pair loop and then the whole
+//! body pass.
+//!
+//! Why: a step's pair results and body states (about 40 MB on the 100 000-sphere bench bed)
+//! do not stay in cache from the pair loop to the body pass, so each body's first read of its
+//! pair results waited on memory. In the sweep a body sums results written a few hundred
+//! pairs before (its own pairs) or about one layer of the packing before (the pairs of its
+//! lower neighbours).
+//!
+//! What makes it exact: the pairs are sorted by their first sphere and the spheres by body,
+//! so a pair's second body is never before its first. When the pairs of the bodies up to
+//! chunk `c` are done, every pair of chunk `c`'s bodies is done, and no pair still to come
+//! reads a body of chunk `c`: it can move. Every pair reads the bodies as they were at the
+//! start of the step, every body sums its incidences in list order, and every chunk's sums
+//! are summed in body order, so the bits are those of the two passes (tests:
+//! `tests/sweep.rs`).
+//!
+//! In parallel the chunks split into one block per thread, swept side by side. A block's
+//! first chunks that a pair of an earlier block reaches (its head: about one layer) wait for
+//! the end of all the blocks, and go in a second, parallel pass. How many blocks there are
+//! changes no bit.
+
+use rayon::prelude::*;
+
+use crate::accumulate::{
+    pair_inputs, wall_pairs, BodyKinematics, ChunkStats, LoadSources, PairInputs, Span, CHUNK,
+};
+use crate::contacts::{PairForce, SweepPlan};
+use crate::integrate::{advance_chunk, BodyChunk, ChunkState, PassInputs};
+use crate::pair_lanes::{linear_chunk_in_lanes, ChunkSlots};
+use crate::{SolverError, World};
+use ballast_core::{Quat, Vec3};
+
+/// The bodies' moving state, through pointers shared by the threads of a sweep: each thread
+/// writes the chunks of its block and reads (in its pair loop) bodies no thread writes
+/// meanwhile.
+#[derive(Clone, Copy)]
+struct SharedBodies {
+    pos: *mut Vec3,
+    vel: *mut Vec3,
+    omega: *mut Vec3,
+    q: *mut Quat,
+    force: *mut Vec3,
+    torque: *mut Vec3,
+    af: *mut Vec3,
+    at: *mut Vec3,
+    len: usize,
+}
+
+// SAFETY: see the type; the sweep's plan keeps the threads' bodies apart (`sweep_block`).
+unsafe impl Send for SharedBodies {}
+unsafe impl Sync for SharedBodies {}
+
+impl SharedBodies {
+    fn of(b: &mut crate::Bodies) -> Self {
+        let len = b.len();
+        assert!(
+            [
+                b.pos.len(),
+                b.vel.len(),
+                b.omega.len(),
+                b.q_wp.len(),
+                b.force.len(),
+                b.torque.len(),
+                b.applied_force.len(),
+                b.applied_torque.len()
+            ]
+            .iter()
+            .all(|&n| n == len),
+            "body arrays of different lengths"
+        );
+        SharedBodies {
+            pos: b.pos.as_mut_ptr(),
+            vel: b.vel.as_mut_ptr(),
+            omega: b.omega.as_mut_ptr(),
+            q: b.q_wp.as_mut_ptr(),
+            force: b.force.as_mut_ptr(),
+            torque: b.torque.as_mut_ptr(),
+            af: b.applied_force.as_mut_ptr(),
+            at: b.applied_torque.as_mut_ptr(),
+            len,
+        }
+    }
+
+    /// What the pair loop reads.
+    fn kinematics<'a>(&self) -> BodyKinematics<'a> {
+        // SAFETY: the arrays hold `len` bodies for the sweep (the world is borrowed for it);
+        // which bodies are read while others are written is the sweep's plan.
+        unsafe { BodyKinematics::from_raw(self.vel, self.omega, self.pos, self.len) }
+    }
+
+    /// The state of bodies `range`.
+    ///
+    /// # Safety
+    /// No other reference to these bodies lives while the result does, and no thread reads
+    /// them meanwhile.
+    unsafe fn chunk<'a>(&self, range: std::ops::Range<usize>) -> ChunkState<'a> {
+        assert!(range.start <= range.end && range.end <= self.len);
+        let (k, n) = (range.start, range.len());
+        let part = |p: *mut Vec3| std::slice::from_raw_parts_mut(p.add(k), n);
+        ChunkState {
+            x: part(self.pos),
+            v: part(self.vel),
+            w: part(self.omega),
+            q: std::slice::from_raw_parts_mut(self.q.add(k), n),
+            force: part(self.force),
+            torque: part(self.torque),
+            af: part(self.af),
+            at: part(self.at),
+        }
+    }
+}
+
+/// The pair results of one block: pairs `first..first + out.len()`.
+struct BlockSlots<'a> {
+    first: usize,
+    out: &'a mut [PairForce],
+    shear: &'a mut [Vec3],
+    flags: &'a mut [u8],
+    /// The block's chunk sums (its head's are left to the second pass).
+    sums: &'a mut [BodyChunk],
+    /// The block's touching pairs per chunk, counted for the next step's balance.
+    touching: &'a mut [u32],
+}
+
+/// What every block reads.
+struct Sweep<'a> {
+    plan: &'a SweepPlan,
+    pairs: &'a [(u32, u32)],
+    inputs: PairInputs<'a>,
+    pass: PassInputs<'a>,
+    /// The incidence lists and wall results (`flags`, `out` and `extra` empty: each block
+    /// brings its own).
+    incidences: LoadSources<'a>,
+    bodies: SharedBodies,
+    n_bodies: usize,
+    dt: f64,
+    /// The first chunk of each block, and the end of the last.
+    bounds: &'a [usize],
+}
+
+impl Sweep<'_> {
+    /// Bodies of chunk `c`.
+    fn bodies_of(&self, c: usize) -> std::ops::Range<usize> {
+        let len = self.plan.chunk_len;
+        c * len..((c + 1) * len).min(self.n_bodies)
+    }
+
+    /// Whether chunk `c` of a block that starts at chunk `block_start` is in its head: a
+    /// pair of an earlier block reaches it.
+    fn in_head(&self, c: usize, block_start: usize) -> bool {
+        (self.plan.earliest_reach[c] as usize) < block_start * self.plan.chunk_len
+    }
+
+    /// The chunks of block `k`.
+    fn chunks_of(&self, k: usize) -> std::ops::Range<usize> {
+        self.bounds[k]..self.bounds[k + 1]
+    }
+
+    /// Whether chunk `c` is in the head of its block.
+    fn is_head(&self, c: usize) -> bool {
+        let k = self.bounds.partition_point(|&start| start <= c) - 1;
+        self.in_head(c, self.bounds[k])
+    }
+
+    /// Blocks `blocks`, with their pair results, sums and counts: split in two halves, swept
+    /// side by side. Returns the blocks' stats, folded in order.
+    fn blocks(&self, blocks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
+        if blocks.len() == 1 {
+            return self.block(self.chunks_of(blocks.start), slots);
+        }
+        let mid = blocks.start + blocks.len() / 2;
+        let (c0, cm) = (self.bounds[blocks.start], self.bounds[mid]);
+        let split = self.plan.first_pair[cm] as usize - slots.first;
+        let (out_a, out_b) = slots.out.split_at_mut(split);
+        let (shear_a, shear_b) = slots.shear.split_at_mut(split);
+        let (flags_a, flags_b) = slots.flags.split_at_mut(split);
+        let (sums_a, sums_b) = slots.sums.split_at_mut(cm - c0);
+        let (touching_a, touching_b) = slots.touching.split_at_mut(cm - c0);
+        let a = BlockSlots {
+            first: slots.first,
+            out: out_a,
+            shear: shear_a,
+            flags: flags_a,
+            sums: sums_a,
+            touching: touching_a,
+        };
+        let b = BlockSlots {
+            first: slots.first + split,
+            out: out_b,
+            shear: shear_b,
+            flags: flags_b,
+            sums: sums_b,
+            touching: touching_b,
+        };
+        let (sa, sb) = rayon::join(
+            || self.blocks(blocks.start..mid, a),
+            || self.blocks(mid..blocks.end, b),
+        );
+        sa.then(sb)
+    }
+
+    /// Sweep the block of chunks `chunks`: each chunk's pairs, then (past the head) its bodies.
+    ///
+    /// Why no thread reads a body another writes: this block writes its chunks past its head.
+    /// A pair of this block reads bodies from its first body on: its own (each moved only
+    /// after every pair of this block that reads it, as in the sweep of one block), and, of
+    /// later blocks, only their heads (a head reaches as far as any earlier pair), which
+    /// nobody writes before the second pass. This block's bodies past its head have no pair
+    /// in an earlier block, so their sums read this block's results alone.
+    fn block(&self, chunks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
+        let BlockSlots {
+            first,
+            out,
+            shear,
+            flags,
+            sums,
+            touching,
+        } = slots;
+        let mut stats = ChunkStats::default();
+        for c in chunks.clone() {
+            let (p0, p1) = (
+                self.plan.first_pair[c] as usize,
+                self.plan.first_pair[c + 1] as usize,
+            );
+            let mut lo = p0;
+            let before = stats.touching;
+            while lo < p1 {
+                let hi = (lo + CHUNK).min(p1);
+                let r = lo - first..hi - first;
+                let chunk_slots = ChunkSlots {
+                    pairs: &self.pairs[lo..hi],
+                    out: &mut out[r.clone()],
+                    shear: &mut shear[r.clone()],
+                    flags: &mut flags[r],
+                };
+                stats = stats.then(linear_chunk_in_lanes(
+                    &self.inputs,
+                    chunk_slots,
+                    lo,
+                    self.dt,
+                ));
+                lo = hi;
+            }
+            touching[c - chunks.start] = stats.touching - before;
+            if !self.in_head(c, chunks.start) {
+                let src = LoadSources {
+                    first,
+                    flags,
+                    out,
+                    extra: &[],
+                    ..self.incidences
+                };
+                let range = self.bodies_of(c);
+                let base = range.start;
+                // SAFETY: the chunk is this block's, past its head: see above.
+                let state = unsafe { self.bodies.chunk(range) };
+                sums[c - chunks.start] =
+                    advance_chunk::<true, false>(&self.pass, &src, base, state);
+            }
+        }
+        stats
+    }
+}
+
+impl World {
+    /// Whether the next step sweeps the pairs and the bodies together ([`World::sweep`] on,
+    /// and the world one that can: no bonds, one rate, the linear law without dashpots).
+    pub fn sweeps(&self) -> bool {
+        self.sweep && self.can_sweep()
+    }
+
+    /// Whether this step can sweep: no bonds (they add to the loads between the two passes),
+    /// one rate, every pair of the linear law without dashpots (no result has extra parts),
+    /// and the lists in the sweep's order.
+    pub(crate) fn can_sweep(&self) -> bool {
+        let c = &self.contacts;
+        self.bonds.is_empty()
+            && self.multirate.is_none()
+            && self.laws.iter().all(|l| *l == ballast_contact::Law::Linear)
+            && self.pair_params.iter().all(|p| p.damping_ratio == 0.0)
+            && c.incidences_index_outputs()
+            && c.sweep.as_ref().is_some_and(|p| {
+                p.pairs == c.pairs.len()
+                    && p.chunk_len
+                        == crate::accumulate::body_chunk(self.bodies.len(), self.spheres.len())
+                    && p.first_pair.len() == self.bodies.len().div_ceil(p.chunk_len) + 1
+            })
+    }
+
+    /// The contact forces and the body pass of a step ([`World::can_sweep`]) in one sweep.
+    /// A pair that overlaps too far stops the run after the step's motion.
+    pub(crate) fn sweep_step(&mut self) -> Result<(), SolverError> {
+        self.contacts.ensure_live();
+        let dt = self.dt_s;
+        self.scratch.extras = false;
+        let (motion, slow_motion) = self.motions();
+        let stores_applied = motion.alpha > 0.0;
+        self.applied_is_unbalanced = !stores_applied;
+        let plan = self
+            .contacts
+            .sweep
+            .take()
+            .expect("a sweep plan (can_sweep)");
+        let n_bodies = self.bodies.len();
+        let n_chunks = plan.first_pair.len() - 1;
+        let bodies = SharedBodies::of(&mut self.bodies);
+        let inputs = pair_inputs!(self).with_kinematics(bodies.kinematics());
+        let c = &mut self.contacts;
+        let walls = Span {
+            range: 0..c.wall_pairs.len(),
+            dt,
+        };
+        let wall_worst = wall_pairs(
+            &inputs,
+            &self.walls,
+            c,
+            walls,
+            &mut self.scratch.wall_chunk_stats,
+        );
+        let b = &self.bodies;
+        let c = &mut self.contacts;
+        let scratch = &mut self.scratch;
+        let sums = &mut scratch.body_chunks;
+        sums.clear();
+        sums.resize(n_chunks, BodyChunk::default());
+        let touching = &mut scratch.sweep_touching;
+        if touching.len() != n_chunks {
+            touching.clear();
+            touching.resize(n_chunks, 0);
+        }
+        let n_blocks = rayon::current_num_threads().clamp(1, n_chunks.max(1));
+        balance(
+            &plan,
+            n_bodies,
+            touching,
+            n_blocks,
+            &mut scratch.sweep_bounds,
+        );
+        let incidences = LoadSources {
+            body_start: &c.body_start,
+            body_inc: &c.body_inc,
+            wall_start: &c.body_wall_start,
+            wall_inc: &c.body_wall_inc,
+            wall_out: &c.wall_out,
+            first: 0,
+            flags: &[],
+            out: &[],
+            extra: &[],
+        };
+        let sweep = Sweep {
+            plan: &plan,
+            pairs: &c.pairs,
+            inputs,
+            pass: PassInputs {
+                motion,
+                slow_motion,
+                first_slow: n_bodies,
+                g: self.gravity_m_s2,
+                mass: &b.mass,
+                inertia: &b.inertia,
+                iso: &b.isotropic,
+                fixed: &b.fixed,
+                damp: &[],
+            },
+            incidences,
+            bodies,
+            n_bodies,
+            dt,
+            bounds: &scratch.sweep_bounds,
+        };
+        assert!(
+            sweep.inputs.in_lanes(),
+            "a sweep needs the two-lane pair loop"
+        );
+        let slots = BlockSlots {
+            first: 0,
+            out: &mut c.out,
+            shear: &mut c.shear_n,
+            flags: &mut c.flags,
+            sums,
+            touching,
+        };
+        let stats = if n_chunks == 0 {
+            ChunkStats::default()
+        } else {
+            sweep.blocks(0..n_blocks, slots)
+        };
+        // The heads, now that every pair is done, side by side.
+        let all = LoadSources {
+            flags: &c.flags,
+            out: &c.out,
+            extra: &c.extra,
+            ..incidences
+        };
+        scratch
+            .body_chunks
+            .par_iter_mut()
+            .enumerate()
+            .filter(|(chunk, _)| sweep.is_head(*chunk))
+            .for_each(|(chunk, sums)| {
+                let range = sweep.bodies_of(chunk);
+                let base = range.start;
+                // SAFETY: every block is done; each head chunk is written by one item alone.
+                let state = unsafe { sweep.bodies.chunk(range) };
+                *sums = advance_chunk::<true, false>(&sweep.pass, &all, base, state);
+            });
+        self.contacts.sweep = Some(plan);
+        // After the sweep, before the body pass's sums are booked: the ledger's order of the
+        // two passes.
+        self.sum_wall_forces();
+        debug_assert!(!wall_worst.2, "a wall contact with extra parts in a sweep");
+        let mut worst = (stats.worst().0, stats.worst().1, false);
+        if wall_worst.0 > worst.0 {
+            worst = (wall_worst.0, wall_worst.1, true);
+        }
+        self.check_overlap(worst)?;
+        self.finish_body_pass(true)
+    }
+}
+
+/// Costs of a candidate pair, a touching pair and a body, in about the instructions of a
+/// candidate pair (from cachegrind on the bench bed: about 35, 370 and 270 instructions).
+const PAIR_COST: u64 = 1;
+const TOUCHING_COST: u64 = 10;
+const BODY_COST: u64 = 8;
+
+/// Split the chunks into `n_blocks` blocks of about equal work, by the touching pairs of the
+/// last step (`touching`): the packing's loaded bottom has many more than its top. Writes the
+/// first chunk of each block, and the end, to `bounds`.
+fn balance(
+    plan: &SweepPlan,
+    n_bodies: usize,
+    touching: &[u32],
+    n_blocks: usize,
+    bounds: &mut Vec<usize>,
+) {
+    let n_chunks = plan.first_pair.len() - 1;
+    let cost = |c: usize| {
+        let pairs = u64::from(plan.first_pair[c + 1] - plan.first_pair[c]);
+        let bodies = (((c + 1) * plan.chunk_len).min(n_bodies) - c * plan.chunk_len) as u64;
+        PAIR_COST * pairs + TOUCHING_COST * u64::from(touching[c]) + BODY_COST * bodies
+    };
+    let total: u64 = (0..n_chunks).map(cost).sum();
+    bounds.clear();
+    bounds.push(0);
+    let mut done = 0;
+    for c in 0..n_chunks {
+        // Block `bounds.len()` starts at the first chunk past its share of the work.
+        while bounds.len() < n_blocks && done * n_blocks as u64 >= total * bounds.len() as u64 {
+            bounds.push(c);
+        }
+        done += cost(c);
+    }
+    while bounds.len() < n_blocks {
+        bounds.push(n_chunks);
+    }
+    bounds.push(n_chunks);
+}
+
+#[cfg(test)]
+mod tests {
+    use ballast_contact::WallGeometry;
+    use ballast_core::{Quat, Rng, Vec3};
+
+    use super::balance;
+    use crate::test_scenes::{jitter, sphere_pair, undamped};
+    use crate::{BodyDef, WallDef, World, WorldBuilder};
+
+    /// About 4 000 spheres of radii 1.5–6 mm (and a clump in every 25 bodies) on a jittered
+    /// lattice closer than their diameters, moving at random, under gravity in a box of planes
+    /// with a lid moving down; every pair of the linear law without dashpots.
+    fn scene(local_damping: f64) -> WorldBuilder {
+        let mut rng = Rng::new(5);
+        let mut b = WorldBuilder::default();
+        let rock = b.material(undamped("rock", 2e6, 1e6, 0.5));
+        let steel = b.material(undamped("steel", 4e6, 2e6, 0.3));
+        let template = sphere_pair(2e-3, 3e-3);
+        let (nx, ny, nz) = (16, 16, 16);
+        let pitch = 9e-3;
+        for k in 0..nx * ny * nz {
+            let c = Vec3::new(
+                (k % nx) as f64 + 0.5,
+                ((k / nx) % ny) as f64 + 0.5,
+                (k / (nx * ny)) as f64 + 0.5,
+            ) * pitch
+                + jitter(&mut rng, 5e-4);
+            let mut def = if k % 25 == 7 {
+                let q = Quat::from_euler_angles(rng.range(0.0, 3.0), rng.range(0.0, 3.0), 0.0);
+                BodyDef::clump(template.clone(), rock, c, q)
+            } else {
+                // A few big ones among many small: pairs reach far in the body order.
+                let r = if k % 9 == 0 {
+                    6e-3
+                } else {
+                    rng.range(1.5e-3, 4.8e-3)
+                };
+                BodyDef::sphere(r, rock, c)
+            };
+            def.velocity_m_s = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.3;
+            def.angular_velocity_rad_s = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 20.0;
+            b.bodies.push(def);
+        }
+        // The floor, the four sides, and a lid coming down.
+        let l = 16.0 * pitch;
+        let faces = [
+            (Vec3::zeros(), Vec3::z(), 0.0),
+            (Vec3::zeros(), Vec3::x(), 0.0),
+            (Vec3::zeros(), Vec3::y(), 0.0),
+            (Vec3::repeat(l), -Vec3::x(), 0.0),
+            (Vec3::repeat(l), -Vec3::y(), 0.0),
+            (Vec3::repeat(l), -Vec3::z(), -0.3),
+        ];
+        b.walls = faces
+            .into_iter()
+            .map(|(point, normal, speed)| WallDef {
+                geometry: WallGeometry::Plane { point, normal },
+                material: steel,
+                velocity_m_s: Vec3::new(0.0, 0.0, speed),
+            })
+            .collect();
+        b.gravity_m_s2 = Vec3::new(0.0, 0.0, -9.81);
+        b.local_damping = local_damping;
+        b.max_overlap_fraction = 1.0;
+        b
+    }
+
+    /// Every bit a step leaves: the bodies' state and loads, the walls' forces, the ledger.
+    fn bits(w: &World) -> Vec<u64> {
+        let b = &w.bodies;
+        let mut v = Vec::new();
+        for k in 0..b.len() {
+            for x in [b.pos[k], b.vel[k], b.omega[k], b.force[k], b.torque[k]] {
+                v.extend(x.iter().map(|c| c.to_bits()));
+            }
+            v.extend(b.q_wp[k].coords.iter().map(|c| c.to_bits()));
+            v.extend(b.applied_force[k].iter().map(|c| c.to_bits()));
+        }
+        for wall in &w.walls {
+            v.extend(wall.force_n.iter().map(|c| c.to_bits()));
+        }
+        let e = &w.ledger;
+        v.extend(
+            [e.friction_dissipated_j, e.damping_dissipated_j]
+                .iter()
+                .map(|c| c.to_bits()),
+        );
+        v
+    }
+
+    /// Run `steps` steps in a pool of `threads`, sweeping or not; the bits after every tenth.
+    fn run(b: &WorldBuilder, threads: usize, sweep: bool, steps: usize) -> (Vec<Vec<u64>>, u64) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut w = b.build().unwrap();
+            w.sweep = sweep;
+            let mut out = Vec::new();
+            for s in 0..steps {
+                if sweep {
+                    assert!(w.can_sweep() || s == 0, "the scene must sweep");
+                }
+                w.step().unwrap();
+                if s % 10 == 9 {
+                    out.push(bits(&w));
+                }
+            }
+            if sweep {
+                // With more than one block, some chunk of a later block waited for the
+                // second pass: the heads were exercised.
+                let plan = w.contacts.sweep.as_ref().unwrap();
+                let bounds = &w.scratch.sweep_bounds;
+                let heads = (bounds[1]..plan.first_pair.len() - 1)
+                    .filter(|&c| {
+                        let k = bounds.partition_point(|&s| s <= c) - 1;
+                        (plan.earliest_reach[c] as usize) < bounds[k] * plan.chunk_len
+                    })
+                    .count();
+                assert!(
+                    threads == 1 || heads > 0,
+                    "no head chunk with {threads} threads"
+                );
+            }
+            (out, w.rebuilds())
+        })
+    }
+
+    /// The sweep gives the bits of the pair loop and then the body pass, with and without
+    /// local damping, for any number of blocks (threads), across neighbour-list rebuilds.
+    #[test]
+    fn a_sweep_gives_the_bits_of_the_two_passes() {
+        for damping in [0.0, 0.3] {
+            let b = scene(damping);
+            let (two_pass, rebuilds) = run(&b, 2, false, 120);
+            assert!(rebuilds > 2, "the run must rebuild its lists ({rebuilds})");
+            for threads in [1, 2, 3, 5] {
+                let (swept, r) = run(&b, threads, true, 120);
+                assert_eq!(r, rebuilds);
+                for (k, (a, s)) in two_pass.iter().zip(&swept).enumerate() {
+                    assert!(
+                        a == s,
+                        "damping {damping}, {threads} threads: bits differ after step {}",
+                        10 * k + 9
+                    );
+                }
+            }
+        }
+    }
+
+    /// The blocks split the work by the last step's touching pairs: a chunk heavy with
+    /// contacts gets a block of its own, and every block boundary is a chunk index in order.
+    #[test]
+    fn blocks_balance_the_touching_pairs() {
+        let plan = crate::contacts::SweepPlan {
+            chunk_len: 10,
+            first_pair: (0..=8).map(|c| c * 20).collect(),
+            earliest_reach: vec![u32::MAX; 8],
+            pairs: 160,
+        };
+        let mut bounds = Vec::new();
+        // Equal chunks: equal blocks.
+        balance(&plan, 80, &[0; 8], 2, &mut bounds);
+        assert_eq!(bounds, [0, 4, 8]);
+        balance(&plan, 80, &[0; 8], 4, &mut bounds);
+        assert_eq!(bounds, [0, 2, 4, 6, 8]);
+        // The first chunk carries most of the contacts: the first block is that chunk alone.
+        balance(&plan, 80, &[200, 0, 0, 0, 0, 0, 0, 0], 2, &mut bounds);
+        assert_eq!(bounds, [0, 1, 8]);
+        // Work the first chunk's share covers twice over: the block after it is empty.
+        balance(&plan, 80, &[5000, 0, 0, 0, 0, 0, 0, 0], 3, &mut bounds);
+        assert_eq!(bounds, [0, 1, 1, 8]);
+    }
+}
