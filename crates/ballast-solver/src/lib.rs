@@ -23,7 +23,9 @@
 //! Determinism: every parallel loop writes to its own slot and every sum runs in a fixed order
 //! over fixed-size chunks, so results are bit-identical for any thread count and run to run.
 //! The two-lane pair loop of the linear law without dashpots (`pair_lanes.rs`, SSE2 or AVX)
-//! gives the bits of the scalar one.
+//! gives the bits of the scalar one, and the sweep of such worlds (`sweep.rs`: the pairs and
+//! the bodies a chunk at a time, [`World::sweep`]) the bits of the pair loop and then the body
+//! pass.
 //!
 //! Bounds: the pair loop and the per-body sums read the sphere, body and pair-result arrays
 //! without a check per read; the indices they use are checked once (the pair list against the
