@@ -63,6 +63,8 @@ pub(crate) struct ChunkStats {
     worst_pair: u32,
     /// Some touching pair of the chunk carried a dashpot force or an extra moment.
     extras: bool,
+    /// Touching pairs (counted by the two-lane loop alone, for a sweep's balance).
+    pub touching: u32,
 }
 
 /// What the contacts (and gravity) of one body add up to this step.
@@ -423,6 +425,7 @@ impl ChunkStats {
             self
         };
         st.extras = self.extras | later.extras;
+        st.touching = self.touching + later.touching;
         st
     }
 

@@ -193,6 +193,7 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
         }
         t += 2;
     }
+    st.touching = n_touching as u32;
     st
 }
 

@@ -9,20 +9,20 @@
 //! lower neighbours).
 //!
 //! What makes it exact: the pairs are sorted by their first sphere and the spheres by body,
-//! so a pair's second body is never before its first. When the pairs of the chunks up to
+//! so a pair's second body is never before its first. When the pairs of the bodies up to
 //! chunk `c` are done, every pair of chunk `c`'s bodies is done, and no pair still to come
 //! reads a body of chunk `c`: it can move. Every pair reads the bodies as they were at the
 //! start of the step, every body sums its incidences in list order, and every chunk's sums
 //! are summed in body order, so the bits are those of the two passes, for any number of
 //! threads (tests below).
 //!
-//! In parallel the threads claim tasks from two queues in chunk order: a chunk's pairs, or a
-//! chunk's bodies once the pairs of every chunk up to it are done (a watermark). No thread
-//! waits until the last pairs are claimed, and a thread slowed down meanwhile holds back no
-//! other: the others go on with the next chunks' pairs.
-
-use std::sync::atomic::Ordering::SeqCst;
-use std::sync::atomic::{AtomicBool, AtomicUsize};
+//! In parallel the chunks split into one block per thread, of about equal work by the last
+//! step's touching pairs, swept side by side: each thread then sums results its own core has
+//! just written. A block's chunks that a pair of an earlier block reaches (its head: about one
+//! layer of the packing) wait for the end of all the blocks, and go in a second, parallel
+//! pass. How many blocks there are changes no bit. (Threads that claim the chunks one at a
+//! time from shared queues were tried: they share each chunk's results between the cores, and
+//! were slower on two threads; docs/BENCHMARKS.md, *Sixteenth round*.)
 
 use rayon::prelude::*;
 
@@ -35,9 +35,9 @@ use crate::pair_lanes::{linear_chunk_in_lanes, ChunkSlots};
 use crate::{SolverError, World};
 use ballast_core::{Quat, Vec3};
 
-/// The bodies' moving state, through pointers shared by the threads of a sweep: each body
-/// task writes the bodies of its chunk, and the pair tasks read bodies no task writes
-/// meanwhile (`Sweep::pairs_task`, `Sweep::bodies_task`).
+/// The bodies' moving state, through pointers shared by the threads of a sweep: each thread
+/// writes the chunks of its block and reads (in its pair loop) bodies no thread writes
+/// meanwhile.
 #[derive(Clone, Copy)]
 struct SharedBodies {
     pos: *mut Vec3,
@@ -51,7 +51,7 @@ struct SharedBodies {
     len: usize,
 }
 
-// SAFETY: see the type; `Sweep` keeps the writes and reads apart.
+// SAFETY: see the type; the sweep's plan keeps the threads' bodies apart (`sweep_block`).
 unsafe impl Send for SharedBodies {}
 unsafe impl Sync for SharedBodies {}
 
@@ -115,234 +115,155 @@ impl SharedBodies {
     }
 }
 
-/// The sphere pairs' results and histories, through pointers shared by the threads of a
-/// sweep: each pair task writes the pairs of its chunk, each body task reads those of done
-/// chunks.
-#[derive(Clone, Copy)]
-struct SharedPairs {
-    out: *mut PairForce,
-    shear: *mut Vec3,
-    flags: *mut u8,
-    len: usize,
+/// The pair results of one block: pairs `first..first + out.len()`.
+struct BlockSlots<'a> {
+    first: usize,
+    out: &'a mut [PairForce],
+    shear: &'a mut [Vec3],
+    flags: &'a mut [u8],
+    /// The block's chunk sums (its head's are left to the second pass).
+    sums: &'a mut [BodyChunk],
+    /// The block's touching pairs per chunk, counted for the next step's balance.
+    touching: &'a mut [u32],
 }
 
-// SAFETY: see the type; `Sweep` keeps the writes and reads apart.
-unsafe impl Send for SharedPairs {}
-unsafe impl Sync for SharedPairs {}
-
-/// One value per chunk, written by the task of that chunk alone.
-#[derive(Clone, Copy)]
-struct PerChunk<T>(*mut T, usize);
-
-// SAFETY: each value is written by one task, and read after the sweep.
-unsafe impl<T> Send for PerChunk<T> {}
-unsafe impl<T> Sync for PerChunk<T> {}
-
-impl<T> PerChunk<T> {
-    fn of(v: &mut [T]) -> Self {
-        PerChunk(v.as_mut_ptr(), v.len())
-    }
-
-    /// # Safety
-    /// No other task writes or reads value `c` meanwhile.
-    unsafe fn set(&self, c: usize, value: T) {
-        assert!(c < self.1);
-        *self.0.add(c) = value;
-    }
-}
-
-/// Per chunk, whether its pair task is done (scratch: a clone starts all false).
-#[derive(Debug, Default)]
-pub(crate) struct DoneFlags(Vec<AtomicBool>);
-
-impl Clone for DoneFlags {
-    fn clone(&self) -> Self {
-        DoneFlags((0..self.0.len()).map(|_| AtomicBool::new(false)).collect())
-    }
-}
-
-/// How far the sweep has come: pair tasks are claimed in chunk order, body tasks too, and a
-/// body task only below the watermark (every pair task before it done).
-struct Progress<'a> {
-    next_pairs: AtomicUsize,
-    next_bodies: AtomicUsize,
-    watermark: AtomicUsize,
-    done: &'a [AtomicBool],
-}
-
-impl Progress<'_> {
-    /// Mark pair task `c` done and raise the watermark over every done task in a row.
-    ///
-    /// Sequentially consistent: a task that finishes while another raises the watermark
-    /// past its neighbour sees that, or is seen (the waiting threads also raise it).
-    fn finish(&self, c: usize) {
-        self.done[c].store(true, SeqCst);
-        self.raise();
-    }
-
-    fn raise(&self) {
-        loop {
-            let w = self.watermark.load(SeqCst);
-            if w >= self.done.len() || !self.done[w].load(SeqCst) {
-                return;
-            }
-            let _ = self.watermark.compare_exchange(w, w + 1, SeqCst, SeqCst);
-        }
-    }
-}
-
-/// What every task reads.
+/// What every block reads.
 struct Sweep<'a> {
     plan: &'a SweepPlan,
     pairs: &'a [(u32, u32)],
     inputs: PairInputs<'a>,
     pass: PassInputs<'a>,
-    /// The incidence lists and wall results (`flags`, `out` and `extra` empty: each body
-    /// task brings the span of pairs its bodies meet).
+    /// The incidence lists and wall results (`flags`, `out` and `extra` empty: each block
+    /// brings its own).
     incidences: LoadSources<'a>,
     bodies: SharedBodies,
-    results: SharedPairs,
-    stats: PerChunk<ChunkStats>,
-    sums: PerChunk<BodyChunk>,
-    progress: Progress<'a>,
     n_bodies: usize,
     dt: f64,
+    /// The first chunk of each block, and the end of the last.
+    bounds: &'a [usize],
 }
 
 impl Sweep<'_> {
-    fn n_chunks(&self) -> usize {
-        self.plan.first_pair.len() - 1
-    }
-
     /// Bodies of chunk `c`.
     fn bodies_of(&self, c: usize) -> std::ops::Range<usize> {
         let len = self.plan.chunk_len;
         c * len..((c + 1) * len).min(self.n_bodies)
     }
 
-    /// Pairs whose first body is in chunk `c`.
-    fn pairs_of(&self, c: usize) -> std::ops::Range<usize> {
-        self.plan.first_pair[c] as usize..self.plan.first_pair[c + 1] as usize
+    /// Whether chunk `c` of a block that starts at chunk `block_start` is in its head: a
+    /// pair of an earlier block reaches it.
+    fn in_head(&self, c: usize, block_start: usize) -> bool {
+        (self.plan.earliest_reach[c] as usize) < block_start * self.plan.chunk_len
     }
 
-    /// Claim and run tasks until none is left: the body task of the next chunk when every
-    /// pair task before it is done, else the next pair task, else wait for one of those.
-    fn work(&self) {
-        let n = self.n_chunks();
-        let p = &self.progress;
-        let mut spins = 0u32;
-        loop {
-            let a = p.next_bodies.load(SeqCst);
-            if a >= n {
-                return;
-            }
-            if a < p.watermark.load(SeqCst) {
-                if p.next_bodies
-                    .compare_exchange(a, a + 1, SeqCst, SeqCst)
-                    .is_ok()
-                {
-                    self.bodies_task(a);
-                }
-                continue;
-            }
-            if p.next_pairs.load(SeqCst) < n {
-                let c = p.next_pairs.fetch_add(1, SeqCst);
-                if c < n {
-                    self.pairs_task(c);
-                    p.finish(c);
-                }
-                continue;
-            }
-            // Every pair task is claimed, and the next body task waits for one of them.
-            p.raise();
-            spins += 1;
-            if spins.is_multiple_of(64) {
-                std::thread::yield_now();
-            } else {
-                std::hint::spin_loop();
-            }
+    /// The chunks of block `k`.
+    fn chunks_of(&self, k: usize) -> std::ops::Range<usize> {
+        self.bounds[k]..self.bounds[k + 1]
+    }
+
+    /// Whether chunk `c` is in the head of its block.
+    fn is_head(&self, c: usize) -> bool {
+        let k = self.bounds.partition_point(|&start| start <= c) - 1;
+        self.in_head(c, self.bounds[k])
+    }
+
+    /// Blocks `blocks`, with their pair results, sums and counts: split in two halves, swept
+    /// side by side. Returns the blocks' stats, folded in order.
+    fn blocks(&self, blocks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
+        if blocks.len() == 1 {
+            return self.block(self.chunks_of(blocks.start), slots);
         }
+        let mid = blocks.start + blocks.len() / 2;
+        let (c0, cm) = (self.bounds[blocks.start], self.bounds[mid]);
+        let split = self.plan.first_pair[cm] as usize - slots.first;
+        let (out_a, out_b) = slots.out.split_at_mut(split);
+        let (shear_a, shear_b) = slots.shear.split_at_mut(split);
+        let (flags_a, flags_b) = slots.flags.split_at_mut(split);
+        let (sums_a, sums_b) = slots.sums.split_at_mut(cm - c0);
+        let (touching_a, touching_b) = slots.touching.split_at_mut(cm - c0);
+        let a = BlockSlots {
+            first: slots.first,
+            out: out_a,
+            shear: shear_a,
+            flags: flags_a,
+            sums: sums_a,
+            touching: touching_a,
+        };
+        let b = BlockSlots {
+            first: slots.first + split,
+            out: out_b,
+            shear: shear_b,
+            flags: flags_b,
+            sums: sums_b,
+            touching: touching_b,
+        };
+        let (sa, sb) = rayon::join(
+            || self.blocks(blocks.start..mid, a),
+            || self.blocks(mid..blocks.end, b),
+        );
+        sa.then(sb)
     }
 
-    /// The pairs of chunk `c`.
+    /// Sweep the block of chunks `chunks`: each chunk's pairs, then (past the head) its bodies.
     ///
-    /// Why no task reads what another writes: this task writes the results of its own pairs
-    /// (no body task reads them before it is done, below) and reads the bodies from chunk `c`
-    /// on (a pair's second body is never before its first), which no body task moves yet:
-    /// those run below the watermark, which this task holds at `c` or lower.
-    fn pairs_task(&self, c: usize) {
-        let r = self.pairs_of(c);
-        assert!(r.end <= self.results.len);
-        // SAFETY: this task alone touches the results of pairs `r` until it is done (above).
-        let (out, shear, flags) = unsafe {
-            let at = |k| {
-                (
-                    self.results.out.add(k),
-                    self.results.shear.add(k),
-                    self.results.flags.add(k),
-                )
-            };
-            let (o, s, f) = at(r.start);
-            (
-                std::slice::from_raw_parts_mut(o, r.len()),
-                std::slice::from_raw_parts_mut(s, r.len()),
-                std::slice::from_raw_parts_mut(f, r.len()),
-            )
-        };
-        let mut stats = ChunkStats::default();
-        let mut lo = 0;
-        while lo < r.len() {
-            let hi = (lo + CHUNK).min(r.len());
-            let slots = ChunkSlots {
-                pairs: &self.pairs[r.start + lo..r.start + hi],
-                out: &mut out[lo..hi],
-                shear: &mut shear[lo..hi],
-                flags: &mut flags[lo..hi],
-            };
-            stats = stats.then(linear_chunk_in_lanes(
-                &self.inputs,
-                slots,
-                r.start + lo,
-                self.dt,
-            ));
-            lo = hi;
-        }
-        // SAFETY: the stats of chunk `c` are this task's alone.
-        unsafe { self.stats.set(c, stats) };
-    }
-
-    /// The body pass of chunk `a`, every pair task up to `a` done.
-    ///
-    /// Why no task reads what another writes: this task moves the bodies of chunk `a`, which
-    /// only the pairs of chunks up to `a` read (all done), and reads the results of the pairs
-    /// its bodies meet: from the chunk of the earliest body that reaches chunk `a` up to `a`
-    /// itself, all done and written by no one any more this step.
-    fn bodies_task(&self, a: usize) {
-        let range = self.bodies_of(a);
-        let earliest = (self.plan.earliest_reach[a] as usize).min(range.start);
-        let pairs = self.plan.first_pair[earliest / self.plan.chunk_len] as usize
-            ..self.plan.first_pair[a + 1] as usize;
-        assert!(pairs.end <= self.results.len);
-        // SAFETY: as above, these results are done and no task writes them meanwhile.
-        let (flags, out) = unsafe {
-            (
-                std::slice::from_raw_parts(self.results.flags.add(pairs.start), pairs.len()),
-                std::slice::from_raw_parts(self.results.out.add(pairs.start), pairs.len()),
-            )
-        };
-        let src = LoadSources {
-            first: pairs.start,
-            flags,
+    /// Why no thread reads a body another writes: this block writes its chunks past its head.
+    /// A pair of this block reads bodies from its first body on: its own (each moved only
+    /// after every pair of this block that reads it, as in the sweep of one block), and, of
+    /// later blocks, only their heads (a head reaches as far as any earlier pair), which
+    /// nobody writes before the second pass. This block's bodies past its head have no pair
+    /// in an earlier block, so their sums read this block's results alone.
+    fn block(&self, chunks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
+        let BlockSlots {
+            first,
             out,
-            extra: &[],
-            ..self.incidences
-        };
-        let base = range.start;
-        // SAFETY: this task alone moves chunk `a`, and no pair task reads it any more (above).
-        let state = unsafe { self.bodies.chunk(range) };
-        let sums = advance_chunk::<true, false>(&self.pass, &src, base, state);
-        // SAFETY: the sums of chunk `a` are this task's alone.
-        unsafe { self.sums.set(a, sums) };
+            shear,
+            flags,
+            sums,
+            touching,
+        } = slots;
+        let mut stats = ChunkStats::default();
+        for c in chunks.clone() {
+            let (p0, p1) = (
+                self.plan.first_pair[c] as usize,
+                self.plan.first_pair[c + 1] as usize,
+            );
+            let mut lo = p0;
+            let before = stats.touching;
+            while lo < p1 {
+                let hi = (lo + CHUNK).min(p1);
+                let r = lo - first..hi - first;
+                let chunk_slots = ChunkSlots {
+                    pairs: &self.pairs[lo..hi],
+                    out: &mut out[r.clone()],
+                    shear: &mut shear[r.clone()],
+                    flags: &mut flags[r],
+                };
+                stats = stats.then(linear_chunk_in_lanes(
+                    &self.inputs,
+                    chunk_slots,
+                    lo,
+                    self.dt,
+                ));
+                lo = hi;
+            }
+            touching[c - chunks.start] = stats.touching - before;
+            if !self.in_head(c, chunks.start) {
+                let src = LoadSources {
+                    first,
+                    flags,
+                    out,
+                    extra: &[],
+                    ..self.incidences
+                };
+                let range = self.bodies_of(c);
+                let base = range.start;
+                // SAFETY: the chunk is this block's, past its head: see above.
+                let state = unsafe { self.bodies.chunk(range) };
+                sums[c - chunks.start] =
+                    advance_chunk::<true, false>(&self.pass, &src, base, state);
+            }
+        }
+        stats
     }
 }
 
@@ -404,28 +325,32 @@ impl World {
         let b = &self.bodies;
         let c = &mut self.contacts;
         let scratch = &mut self.scratch;
-        scratch.body_chunks.clear();
-        scratch.body_chunks.resize(n_chunks, BodyChunk::default());
-        scratch.chunk_stats.clear();
-        scratch.chunk_stats.resize(n_chunks, ChunkStats::default());
-        let done = &mut scratch.sweep_done.0;
-        if done.len() != n_chunks {
-            *done = (0..n_chunks).map(|_| AtomicBool::new(false)).collect();
+        let sums = &mut scratch.body_chunks;
+        sums.clear();
+        sums.resize(n_chunks, BodyChunk::default());
+        let touching = &mut scratch.sweep_touching;
+        if touching.len() != n_chunks {
+            touching.clear();
+            touching.resize(n_chunks, 0);
         }
-        for d in done.iter_mut() {
-            *d.get_mut() = false;
-        }
-        assert!(
-            c.out.len() == c.pairs.len()
-                && c.shear_n.len() == c.pairs.len()
-                && c.flags.len() == c.pairs.len(),
-            "pair results out of step with the pair list"
+        let n_blocks = rayon::current_num_threads().clamp(1, n_chunks.max(1));
+        balance(
+            &plan,
+            n_bodies,
+            touching,
+            n_blocks,
+            &mut scratch.sweep_bounds,
         );
-        let results = SharedPairs {
-            out: c.out.as_mut_ptr(),
-            shear: c.shear_n.as_mut_ptr(),
-            flags: c.flags.as_mut_ptr(),
-            len: c.pairs.len(),
+        let incidences = LoadSources {
+            body_start: &c.body_start,
+            body_inc: &c.body_inc,
+            wall_start: &c.body_wall_start,
+            wall_inc: &c.body_wall_inc,
+            wall_out: &c.wall_out,
+            first: 0,
+            flags: &[],
+            out: &[],
+            extra: &[],
         };
         let sweep = Sweep {
             plan: &plan,
@@ -442,43 +367,48 @@ impl World {
                 fixed: &b.fixed,
                 damp: &[],
             },
-            incidences: LoadSources {
-                body_start: &c.body_start,
-                body_inc: &c.body_inc,
-                wall_start: &c.body_wall_start,
-                wall_inc: &c.body_wall_inc,
-                wall_out: &c.wall_out,
-                first: 0,
-                flags: &[],
-                out: &[],
-                extra: &[],
-            },
+            incidences,
             bodies,
-            results,
-            stats: PerChunk::of(&mut scratch.chunk_stats),
-            sums: PerChunk::of(&mut scratch.body_chunks),
-            progress: Progress {
-                next_pairs: AtomicUsize::new(0),
-                next_bodies: AtomicUsize::new(0),
-                watermark: AtomicUsize::new(0),
-                done: &scratch.sweep_done.0,
-            },
             n_bodies,
             dt,
+            bounds: &scratch.sweep_bounds,
         };
         assert!(
             sweep.inputs.in_lanes(),
             "a sweep needs the two-lane pair loop"
         );
-        let workers = rayon::current_num_threads().clamp(1, n_chunks.max(1));
-        (0..workers)
-            .into_par_iter()
-            .with_max_len(1)
-            .for_each(|_| sweep.work());
-        let stats = scratch
-            .chunk_stats
-            .iter()
-            .fold(ChunkStats::default(), |a, &b| a.then(b));
+        let slots = BlockSlots {
+            first: 0,
+            out: &mut c.out,
+            shear: &mut c.shear_n,
+            flags: &mut c.flags,
+            sums,
+            touching,
+        };
+        let stats = if n_chunks == 0 {
+            ChunkStats::default()
+        } else {
+            sweep.blocks(0..n_blocks, slots)
+        };
+        // The heads, now that every pair is done, side by side.
+        let all = LoadSources {
+            flags: &c.flags,
+            out: &c.out,
+            extra: &c.extra,
+            ..incidences
+        };
+        scratch
+            .body_chunks
+            .par_iter_mut()
+            .enumerate()
+            .filter(|(chunk, _)| sweep.is_head(*chunk))
+            .for_each(|(chunk, sums)| {
+                let range = sweep.bodies_of(chunk);
+                let base = range.start;
+                // SAFETY: every block is done; each head chunk is written by one item alone.
+                let state = unsafe { sweep.bodies.chunk(range) };
+                *sums = advance_chunk::<true, false>(&sweep.pass, &all, base, state);
+            });
         self.contacts.sweep = Some(plan);
         // After the sweep, before the body pass's sums are booked: the ledger's order of the
         // two passes.
@@ -493,12 +423,51 @@ impl World {
     }
 }
 
+/// Costs of a candidate pair, a touching pair and a body, in about the instructions of a
+/// candidate pair (from cachegrind on the bench bed: about 35, 370 and 270 instructions).
+const PAIR_COST: u64 = 1;
+const TOUCHING_COST: u64 = 10;
+const BODY_COST: u64 = 8;
+
+/// Split the chunks into `n_blocks` blocks of about equal work, by the touching pairs of the
+/// last step (`touching`): the packing's loaded bottom has many more than its top. Writes the
+/// first chunk of each block, and the end, to `bounds`.
+fn balance(
+    plan: &SweepPlan,
+    n_bodies: usize,
+    touching: &[u32],
+    n_blocks: usize,
+    bounds: &mut Vec<usize>,
+) {
+    let n_chunks = plan.first_pair.len() - 1;
+    let cost = |c: usize| {
+        let pairs = u64::from(plan.first_pair[c + 1] - plan.first_pair[c]);
+        let bodies = (((c + 1) * plan.chunk_len).min(n_bodies) - c * plan.chunk_len) as u64;
+        PAIR_COST * pairs + TOUCHING_COST * u64::from(touching[c]) + BODY_COST * bodies
+    };
+    let total: u64 = (0..n_chunks).map(cost).sum();
+    bounds.clear();
+    bounds.push(0);
+    let mut done = 0;
+    for c in 0..n_chunks {
+        // Block `bounds.len()` starts at the first chunk past its share of the work.
+        while bounds.len() < n_blocks && done * n_blocks as u64 >= total * bounds.len() as u64 {
+            bounds.push(c);
+        }
+        done += cost(c);
+    }
+    while bounds.len() < n_blocks {
+        bounds.push(n_chunks);
+    }
+    bounds.push(n_chunks);
+}
+
 #[cfg(test)]
 mod tests {
     use ballast_contact::WallGeometry;
     use ballast_core::{Quat, Rng, Vec3};
 
-    use super::*;
+    use super::balance;
     use crate::test_scenes::{jitter, sphere_pair, undamped};
     use crate::{BodyDef, WallDef, World, WorldBuilder};
 
@@ -602,6 +571,22 @@ mod tests {
                     out.push(bits(&w));
                 }
             }
+            if sweep {
+                // With more than one block, some chunk of a later block waited for the
+                // second pass: the heads were exercised.
+                let plan = w.contacts.sweep.as_ref().unwrap();
+                let bounds = &w.scratch.sweep_bounds;
+                let heads = (bounds[1]..plan.first_pair.len() - 1)
+                    .filter(|&c| {
+                        let k = bounds.partition_point(|&s| s <= c) - 1;
+                        (plan.earliest_reach[c] as usize) < bounds[k] * plan.chunk_len
+                    })
+                    .count();
+                assert!(
+                    threads == 1 || heads > 0,
+                    "no head chunk with {threads} threads"
+                );
+            }
             (out, w.rebuilds())
         })
     }
@@ -628,28 +613,27 @@ mod tests {
         }
     }
 
-    /// The watermark rises over the done pair tasks in a row from the first, whatever order
-    /// they finish in, and no further.
+    /// The blocks split the work by the last step's touching pairs: a chunk heavy with
+    /// contacts gets a block of its own, and every block boundary is a chunk index in order.
     #[test]
-    fn the_watermark_rises_over_done_tasks_in_a_row() {
-        let done: Vec<AtomicBool> = (0..5).map(|_| AtomicBool::new(false)).collect();
-        let p = Progress {
-            next_pairs: AtomicUsize::new(0),
-            next_bodies: AtomicUsize::new(0),
-            watermark: AtomicUsize::new(0),
-            done: &done,
+    fn blocks_balance_the_touching_pairs() {
+        let plan = crate::contacts::SweepPlan {
+            chunk_len: 10,
+            first_pair: (0..=8).map(|c| c * 20).collect(),
+            earliest_reach: vec![u32::MAX; 8],
+            pairs: 160,
         };
-        let w = || p.watermark.load(SeqCst);
-        p.finish(1);
-        p.finish(3);
-        assert_eq!(w(), 0);
-        p.finish(0);
-        assert_eq!(w(), 2);
-        p.finish(2);
-        assert_eq!(w(), 4);
-        p.finish(4);
-        assert_eq!(w(), 5);
-        p.raise();
-        assert_eq!(w(), 5);
+        let mut bounds = Vec::new();
+        // Equal chunks: equal blocks.
+        balance(&plan, 80, &[0; 8], 2, &mut bounds);
+        assert_eq!(bounds, [0, 4, 8]);
+        balance(&plan, 80, &[0; 8], 4, &mut bounds);
+        assert_eq!(bounds, [0, 2, 4, 6, 8]);
+        // The first chunk carries most of the contacts: the first block is that chunk alone.
+        balance(&plan, 80, &[200, 0, 0, 0, 0, 0, 0, 0], 2, &mut bounds);
+        assert_eq!(bounds, [0, 1, 8]);
+        // Work the first chunk's share covers twice over: the block after it is empty.
+        balance(&plan, 80, &[5000, 0, 0, 0, 0, 0, 0, 0], 3, &mut bounds);
+        assert_eq!(bounds, [0, 1, 1, 8]);
     }
 }

@@ -222,8 +222,10 @@ pub(crate) struct Scratch {
     pub extras: bool,
     /// Some slow contact of a multi-rate world carried one at its last evaluation.
     pub slow_extras: bool,
-    /// Per body chunk, whether a sweep's pair task is done (`sweep.rs`).
-    pub sweep_done: crate::sweep::DoneFlags,
+    /// Touching pairs per body chunk at the last sweep (`sweep.rs`), to balance the next.
+    pub sweep_touching: Vec<u32>,
+    /// The blocks of the last sweep (first chunk of each, and the end).
+    pub sweep_bounds: Vec<usize>,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
