@@ -198,11 +198,13 @@ mod tests {
 
     proptest::proptest! {
         /// Two overlapping pairs in lanes: the bits of `sphere_sphere` for each, coincident
-        /// centres included.
+        /// centres included. The centres are at most 0.0069·√3 = 0.01195 m apart, below the
+        /// smallest sum of radii (0.012 m), so every pair overlaps (the range was ±0.01 per
+        /// axis, which let a pair 0.0131 m apart through: the saved regression).
         #[test]
         fn two_lanes_give_the_bits_of_sphere_sphere(
             a in proptest::array::uniform3(-1.0f64..1.0),
-            d in proptest::array::uniform3(-0.01f64..0.01),
+            d in proptest::array::uniform3(-0.0069f64..0.0069),
             b in proptest::array::uniform3(-1.0f64..1.0),
             r in proptest::array::uniform4(0.006f64..0.02),
             coincident in proptest::bool::ANY,
