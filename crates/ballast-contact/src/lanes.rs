@@ -28,37 +28,30 @@ mod imp {
         unsafe { _mm_storeu_pd(out.as_mut_ptr(), x) };
         out
     }
-    #[inline(always)]
-    pub fn add(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_add_pd(a, b) }
+    /// `pub fn $name(a, b) -> Raw`: one two-operand SSE2 instruction.
+    macro_rules! binary {
+        ($($name:ident = $instruction:ident),* $(,)?) => {$(
+            #[inline(always)]
+            pub fn $name(a: Raw, b: Raw) -> Raw {
+                unsafe { $instruction(a, b) }
+            }
+        )*};
     }
-    #[inline(always)]
-    pub fn sub(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_sub_pd(a, b) }
-    }
-    #[inline(always)]
-    pub fn mul(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_mul_pd(a, b) }
-    }
-    #[inline(always)]
-    pub fn div(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_div_pd(a, b) }
-    }
+    binary!(
+        add = _mm_add_pd,
+        sub = _mm_sub_pd,
+        mul = _mm_mul_pd,
+        div = _mm_div_pd,
+        gt = _mm_cmpgt_pd,
+        and = _mm_and_pd,
+    );
     #[inline(always)]
     pub fn sqrt(a: Raw) -> Raw {
         unsafe { _mm_sqrt_pd(a) }
     }
     #[inline(always)]
-    pub fn gt(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_cmpgt_pd(a, b) }
-    }
-    #[inline(always)]
     pub fn select(m: Raw, a: Raw, b: Raw) -> Raw {
         unsafe { _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)) }
-    }
-    #[inline(always)]
-    pub fn and(a: Raw, b: Raw) -> Raw {
-        unsafe { _mm_and_pd(a, b) }
     }
 }
 
