@@ -75,6 +75,10 @@ pub struct BenchArgs {
     /// then the body pass; the same bits, for comparisons of speed).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub sweep: bool,
+    /// Verlet skin of the timed steps as a fraction of the smallest sphere radius (settling
+    /// always uses 0.5).
+    #[arg(long, default_value_t = 0.5)]
+    pub skin_fraction: f64,
     /// Also write the settled sphere bed as a LAMMPS/LIGGGHTS data file (atom_style granular).
     #[arg(long)]
     pub write_lammps: Option<PathBuf>,
@@ -287,7 +291,7 @@ fn clump_bed(n: usize, seed: u64) -> Bed {
     }
 }
 
-fn builder(bed: &Bed, local_damping: f64) -> WorldBuilder {
+fn builder(bed: &Bed, local_damping: f64, skin_fraction: f64) -> WorldBuilder {
     let [lx, ly, _] = bed.box_m;
     let plane = |p: Vec3, n: Vec3| WallDef {
         geometry: WallGeometry::Plane {
@@ -310,6 +314,7 @@ fn builder(bed: &Bed, local_damping: f64) -> WorldBuilder {
         gravity_m_s2: Vec3::new(0.0, 0.0, -GRAVITY),
         local_damping,
         time_step: TimeStep::SafetyFactor(0.2),
+        skin_fraction,
         ..WorldBuilder::default()
     }
 }
@@ -394,7 +399,7 @@ fn settle(bed: &mut Bed, args: &BenchArgs) -> Result<(), String> {
         return Ok(());
     }
     let t0 = Instant::now();
-    let mut w = builder(bed, 0.7).build().map_err(|e| e.to_string())?;
+    let mut w = builder(bed, 0.7, 0.5).build().map_err(|e| e.to_string())?;
     w.gravity_m_s2 = Vec3::new(0.0, 0.0, -args.settle_gravity);
     let relax = args.settle_steps / 2;
     for k in 0..args.settle_steps + relax {
@@ -471,7 +476,7 @@ fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, Strin
         .build()
         .map_err(|e| e.to_string())?;
     pool.install(|| {
-        let mut w = builder(bed, args.local_damping)
+        let mut w = builder(bed, args.local_damping, args.skin_fraction)
             .build()
             .map_err(|e| e.to_string())?;
         w.sphere_orientation = args.sphere_orientation;
@@ -500,7 +505,7 @@ fn bench_bed(mut bed: Bed, args: &BenchArgs) -> Result<(), String> {
     let n_bodies = bed.bodies.len();
     println!("bed: {} ({} bodies)", bed.kind, n_bodies);
     settle(&mut bed, args)?;
-    let w = builder(&bed, args.local_damping)
+    let w = builder(&bed, args.local_damping, args.skin_fraction)
         .build()
         .map_err(|e| e.to_string())?;
     let n_spheres = w.spheres.len();

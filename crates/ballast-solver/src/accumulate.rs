@@ -137,8 +137,12 @@ impl ContactSet {
 }
 
 /// Sum the touching incidences of body `k` (centre of mass `x`, weight `weight`) in list
-/// order. With `EXTRAS = false` the moments and dashpot parts are not read: the pair loop
-/// found none this step, so they are all zero.
+/// order, from its weight, then its wall contacts. With `EXTRAS = false` the moments and
+/// dashpot parts are not read: the pair loop found none this step, so they are all zero.
+///
+/// A sweep sums the pairs' part as the pairs come, from the weight, in the same order (the
+/// incidences are in pair order: `scatter.rs`), and finishes it with [`finish_load`]: the
+/// same bits.
 ///
 /// Slip energy is summed per body, then over bodies in fixed chunks: the total does not depend
 /// on which non-touching candidates the neighbour list happens to hold (restarts stay exact).
@@ -183,6 +187,17 @@ pub(crate) fn body_load<const EXTRAS: bool>(
         }
         l.slip += 0.5 * o.friction;
     }
+    finish_load::<EXTRAS>(l, src, k, x)
+}
+
+/// Add to `l`, body `k`'s weight and the sum of its sphere pairs, its wall contacts.
+#[inline(always)]
+pub(crate) fn finish_load<const EXTRAS: bool>(
+    mut l: BodyLoad,
+    src: &LoadSources,
+    k: usize,
+    x: Vec3,
+) -> BodyLoad {
     for &e in &src.wall_inc[src.wall_start[k] as usize..src.wall_start[k + 1] as usize] {
         let o = &src.wall_out[e as usize];
         if !o.active {

@@ -437,6 +437,10 @@ pub(crate) struct SweepPlan {
     /// (`u32::MAX` where none). A block of chunks that starts after it cannot move that chunk
     /// before an earlier block's pairs are done (`sweep.rs`).
     pub earliest_reach: Vec<u32>,
+    /// Per chunk: one past the last chunk that a pair whose first body is in it reaches (at
+    /// least one past itself). A sweep starts the sums of the bodies up to there before the
+    /// chunk's pairs add to them (`sweep.rs`).
+    pub reach_end: Vec<u32>,
     /// The length of the pair list it was built for.
     pub pairs: usize,
 }
@@ -466,14 +470,18 @@ impl SweepPlan {
         }
         first_pair.push(p as u32);
         let mut earliest_reach = vec![u32::MAX; n_chunks];
+        let mut reach_end: Vec<u32> = (1..=n_chunks as u32).collect();
         for &(i, j) in pairs {
             let c = body(j) as usize / chunk_len;
             earliest_reach[c] = earliest_reach[c].min(body(i));
+            let from = body(i) as usize / chunk_len;
+            reach_end[from] = reach_end[from].max(c as u32 + 1);
         }
         Some(SweepPlan {
             chunk_len,
             first_pair,
             earliest_reach,
+            reach_end,
             pairs: pairs.len(),
         })
     }
@@ -601,6 +609,9 @@ mod tests {
         // Body 20 (chunk 2) is reached from body 0, body 9 (chunk 1) from 3, body 37 (sphere
         // 38, chunk 4) from 12 and body 38 from body 30 (sphere 31).
         assert_eq!(plan.earliest_reach, [0, 3, 0, u32::MAX, 12]);
+        // Chunk 0's pairs reach chunk 2 (body 20), chunk 1's chunk 4 (body 37), chunk 3's
+        // chunk 4 (body 38); chunks 2 and 4 reach only themselves.
+        assert_eq!(plan.reach_end, [3, 5, 3, 5, 5]);
         assert_eq!(plan.pairs, pairs.len());
         // Out of order: pairs not sorted by first sphere, or spheres not sorted by body.
         assert!(SweepPlan::new(&[(3, 4), (1, 2)], &sphere_body, 39).is_none());

@@ -11,7 +11,8 @@
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
 
-use crate::accumulate::{body_chunk, body_load, LoadSources};
+use crate::accumulate::body_chunk;
+use crate::scatter::BodyLoads;
 use crate::{SolverError, World};
 
 #[inline]
@@ -471,7 +472,7 @@ pub(crate) struct PassInputs<'a> {
 #[inline(always)]
 pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     pass: &PassInputs,
-    src: &LoadSources,
+    src: &impl BodyLoads,
     base: usize,
     state: ChunkState,
 ) -> BodyChunk {
@@ -499,7 +500,7 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     for i in 0..n {
         let k = base + i;
         let dashpot = if SUM_LOADS {
-            let l = body_load::<DASHPOTS>(src, k, x[i], g * mass[i]);
+            let l = src.load::<DASHPOTS>(k, x[i], g * mass[i]);
             force[i] = l.force;
             torque[i] = l.torque;
             sums.slip += l.slip;

@@ -43,6 +43,7 @@ mod error;
 mod integrate;
 pub mod multirate;
 mod pair_lanes;
+mod scatter;
 pub mod scene;
 mod snapshot;
 mod sweep;

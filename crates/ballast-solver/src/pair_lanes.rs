@@ -17,6 +17,7 @@ use ballast_core::Vec3;
 
 use crate::accumulate::{ChunkStats, PairInputs, CHUNK};
 use crate::contacts::{PairForce, LIVE, TOUCHING};
+use crate::scatter::ScatterTargets;
 
 /// The slots of one chunk of pairs, all as long as `pairs`.
 pub(crate) struct ChunkSlots<'a> {
@@ -27,7 +28,7 @@ pub(crate) struct ChunkSlots<'a> {
 }
 
 /// What one touching pair `(i, j)` needs: radii, centres, the two bodies' velocities, spins
-/// and centres of mass, and the pair's kn, ks and friction.
+/// and centres of mass, the pair's kn, ks and friction, and the two bodies.
 type Gathered = (
     (f64, f64),
     (Vec3, Vec3),
@@ -35,6 +36,7 @@ type Gathered = (
     (Vec3, Vec3),
     (Vec3, Vec3),
     (f64, f64, f64),
+    (usize, usize),
 );
 
 #[inline(always)]
@@ -71,6 +73,7 @@ fn gather(w: &PairInputs, (i, j): (u32, u32)) -> Gathered {
             (omega_i, omega_j),
             (pos_i, pos_j),
             (p.kn_n_m, p.ks_n_m, p.friction),
+            (bi, bj),
         )
     }
 }
@@ -87,24 +90,90 @@ pub(crate) fn linear_chunk_in_lanes(
     base: usize,
     dt: f64,
 ) -> ChunkStats {
+    let job = Job {
+        w,
+        slots,
+        base,
+        dt,
+        targets: ScatterTargets::NONE,
+    };
+    // SAFETY: nothing is added to sums.
+    unsafe { dispatch::<false>(job) }
+}
+
+/// [`linear_chunk_in_lanes`], each touching pair's result also added to its bodies' sums in
+/// `targets` (`scatter.rs`: a sweep's).
+///
+/// # Safety
+/// The sums of the bodies this chunk adds to are this thread's alone meanwhile (a sweep's
+/// plan).
+pub(crate) unsafe fn linear_chunk_scattering(
+    w: &PairInputs,
+    slots: ChunkSlots,
+    base: usize,
+    dt: f64,
+    targets: ScatterTargets,
+) -> ChunkStats {
+    assert_eq!(targets.len(), w.kin.len(), "pair sums of other bodies");
+    let job = Job {
+        w,
+        slots,
+        base,
+        dt,
+        targets,
+    };
+    // SAFETY: the targets hold every body `w` reads; the rest as the caller guarantees.
+    unsafe { dispatch::<true>(job) }
+}
+
+/// One chunk's work: the pairs of `slots`, the first of them pair `base` of the list, over
+/// the time `dt`, adding to `targets` where the loop scatters.
+struct Job<'a, 'b> {
+    w: &'b PairInputs<'a>,
+    slots: ChunkSlots<'b>,
+    base: usize,
+    dt: f64,
+    targets: ScatterTargets,
+}
+
+/// [`chunk`], compiled for AVX where the processor has it.
+///
+/// # Safety
+/// With `SCATTER`, as [`linear_chunk_scattering`], and targets of every body of `w.kin`.
+#[inline(always)]
+unsafe fn dispatch<const SCATTER: bool>(job: Job) -> ChunkStats {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the processor has AVX, just checked.
-        return unsafe { chunk_with_avx(w, slots, base, dt) };
+        // SAFETY: the processor has AVX, just checked; the targets as the caller guarantees.
+        return unsafe { chunk_with_avx::<SCATTER>(job) };
     }
-    chunk(w, slots, base, dt)
+    // SAFETY: as the caller guarantees.
+    unsafe { chunk::<SCATTER>(job) }
 }
 
 /// [`chunk`] compiled for AVX.
+///
+/// # Safety
+/// The processor has AVX; with `SCATTER`, as [`dispatch`].
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn chunk_with_avx(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats {
-    chunk(w, slots, base, dt)
+unsafe fn chunk_with_avx<const SCATTER: bool>(job: Job) -> ChunkStats {
+    unsafe { chunk::<SCATTER>(job) }
 }
 
-/// [`linear_chunk_in_lanes`], for any processor.
+/// [`linear_chunk_in_lanes`], for any processor; with `SCATTER`, adding to the job's targets.
+///
+/// # Safety
+/// With `SCATTER`, as [`dispatch`].
 #[inline(always)]
-fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats {
+unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
+    let Job {
+        w,
+        slots,
+        base,
+        dt,
+        targets,
+    } = job;
     let ChunkSlots {
         pairs,
         out,
@@ -159,8 +228,8 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
         let ka = usize::from(touching[t]);
         let kb = usize::from(touching[(t + 1).min(n_touching - 1)]);
         let two = t + 1 < n_touching;
-        let (ra, xa, va, wa, pa, ca) = gather(w, pairs[ka]);
-        let (rb, xb, vb, wb, pb, cb) = gather(w, pairs[kb]);
+        let (ra, xa, va, wa, pa, ca, ba) = gather(w, pairs[ka]);
+        let (rb, xb, vb, wb, pb, cb, bb) = gather(w, pairs[kb]);
         let (ri, rj) = (F2::new(ra.0, rb.0), F2::new(ra.1, rb.1));
         let (depth, normal, point) =
             sphere_sphere_x2(V2::new(xa.0, xb.0), ri, V2::new(xa.1, xb.1), rj);
@@ -180,6 +249,7 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
         let (fs, force, point) = (fs.lanes(), force.lanes(), point.lanes());
         let (depth, slip) = (depth.lanes(), slip.lanes());
         let radii = [ra.0.min(ra.1), rb.0.min(rb.1)];
+        let (bodies, centres) = ([ba, bb], [pa, pb]);
         for (l, k) in [ka, kb].into_iter().enumerate().take(1 + usize::from(two)) {
             st.note(false, depth[l], radii[l], base + k);
             shear[k] = fs[l];
@@ -190,6 +260,11 @@ fn chunk(w: &PairInputs, slots: ChunkSlots, base: usize, dt: f64) -> ChunkStats 
                 depth: depth[l],
             };
             flags[k] = LIVE | TOUCHING;
+            if SCATTER {
+                // SAFETY: the bodies are below `w.kin.len()` (`gather`), the targets' length;
+                // the rest as the caller guarantees.
+                unsafe { targets.add_pair(bodies[l], centres[l], force[l], point[l], slip[l]) };
+            }
         }
         t += 2;
     }
@@ -353,7 +428,9 @@ mod tests {
             touching > pairs.len() / 5 && slipping > 10,
             "{touching} touching, {slipping} slipping"
         );
-        let run = |with_avx: bool| {
+        // 0: compiled for the baseline (SSE2); 1: compiled for AVX (the path taken where the
+        // processor has it).
+        let run = |path: u8| {
             let (mut shear, mut flags) = (shear0.clone(), flags0.clone());
             let mut out = vec![PairForce::default(); pairs.len()];
             for (c, ((p, o), (sh, fl))) in pairs
@@ -368,29 +445,36 @@ mod tests {
                     shear: sh,
                     flags: fl,
                 };
-                if with_avx {
+                let job = Job {
+                    w: &inputs,
+                    slots,
+                    base: c * CHUNK,
+                    dt,
+                    targets: ScatterTargets::NONE,
+                };
+                match path {
+                    // SAFETY: nothing is added to sums.
+                    0 => unsafe { chunk::<false>(job) },
                     #[cfg(target_arch = "x86_64")]
                     // SAFETY: called only where the processor has AVX.
-                    unsafe {
-                        chunk_with_avx(&inputs, slots, c * CHUNK, dt);
-                    }
-                } else {
-                    chunk(&inputs, slots, c * CHUNK, dt);
-                }
+                    _ => unsafe { chunk_with_avx::<false>(job) },
+                    #[cfg(not(target_arch = "x86_64"))]
+                    _ => unreachable!("AVX is x86-64's"),
+                };
             }
             (shear, out, flags)
         };
-        let mut paths = vec![false];
+        let mut paths = vec![0];
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
-            paths.push(true);
+            paths.push(1);
         }
-        for with_avx in paths {
-            let (shear, out, flags) = run(with_avx);
+        for path in paths {
+            let (shear, out, flags) = run(path);
             for (k, (sh, o, fl)) in expected.iter().enumerate() {
                 assert!(
                     same(shear[k], *sh),
-                    "pair {k} (avx {with_avx}): shear {} against {}",
+                    "pair {k} (path {path}): shear {} against {}",
                     shear[k],
                     sh
                 );

@@ -12,15 +12,16 @@
 //! so a pair's second body is never before its first. When the pairs of the bodies up to
 //! chunk `c` are done, every pair of chunk `c`'s bodies is done, and no pair still to come
 //! reads a body of chunk `c`: it can move. Every pair reads the bodies as they were at the
-//! start of the step, every body sums its incidences in list order, and every chunk's sums
-//! are summed in body order, so the bits are those of the two passes, for any number of
-//! threads (tests below).
+//! start of the step and adds its result to its bodies' sums as it comes (`scatter.rs`), which
+//! is each body's incidence list order; every chunk's sums are summed in body order, so the
+//! bits are those of the two passes, for any number of threads (tests below).
 //!
 //! In parallel the chunks split into one block per thread, of about equal work by the last
 //! step's touching pairs, swept side by side: each thread then sums results its own core has
 //! just written. A block's chunks that a pair of an earlier block reaches (its head: about one
 //! layer of the packing) wait for the end of all the blocks, and go in a second, parallel
-//! pass. How many blocks there are changes no bit. (Threads that claim the chunks one at a
+//! pass; no pair adds to a head's bodies, which gather their results from the pair slots
+//! there. How many blocks there are changes no bit. (Threads that claim the chunks one at a
 //! time from shared queues were tried: they share each chunk's results between the cores, and
 //! were slower on two threads; docs/BENCHMARKS.md, *Sixteenth round*.)
 
@@ -31,7 +32,8 @@ use crate::accumulate::{
 };
 use crate::contacts::{PairForce, SweepPlan};
 use crate::integrate::{advance_chunk, BodyChunk, ChunkState, PassInputs};
-use crate::pair_lanes::{linear_chunk_in_lanes, ChunkSlots};
+use crate::pair_lanes::{linear_chunk_scattering, ChunkSlots};
+use crate::scatter::{PairSum, ScatterTargets, Scattered};
 use crate::{SolverError, World};
 use ballast_core::{Quat, Vec3};
 
@@ -137,6 +139,8 @@ struct Sweep<'a> {
     /// brings its own).
     incidences: LoadSources<'a>,
     bodies: SharedBodies,
+    /// Where the pairs add their results (to the bodies past the heads).
+    targets: ScatterTargets,
     n_bodies: usize,
     dt: f64,
     /// The first chunk of each block, and the end of the last.
@@ -211,7 +215,8 @@ impl Sweep<'_> {
     /// after every pair of this block that reads it, as in the sweep of one block), and, of
     /// later blocks, only their heads (a head reaches as far as any earlier pair), which
     /// nobody writes before the second pass. This block's bodies past its head have no pair
-    /// in an earlier block, so their sums read this block's results alone.
+    /// in an earlier block, so only this block's pairs add to their sums (`mark_adds`), and
+    /// the pairs add to no head's.
     fn block(&self, chunks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
         let BlockSlots {
             first,
@@ -222,7 +227,20 @@ impl Sweep<'_> {
             touching,
         } = slots;
         let mut stats = ChunkStats::default();
+        // The chunks before `started` have their bodies' sums started from their weights.
+        let mut started = chunks.start;
         for c in chunks.clone() {
+            let reach = (self.plan.reach_end[c] as usize).min(chunks.end);
+            for s in started..reach {
+                if !self.in_head(s, chunks.start) {
+                    for k in self.bodies_of(s) {
+                        // SAFETY: body k is this block's, past its head: no other thread
+                        // reads or writes its sum during the blocks.
+                        unsafe { self.targets.start(k, self.pass.g * self.pass.mass[k]) };
+                    }
+                }
+            }
+            started = started.max(reach);
             let (p0, p1) = (
                 self.plan.first_pair[c] as usize,
                 self.plan.first_pair[c + 1] as usize,
@@ -238,22 +256,18 @@ impl Sweep<'_> {
                     shear: &mut shear[r.clone()],
                     flags: &mut flags[r],
                 };
-                stats = stats.then(linear_chunk_in_lanes(
-                    &self.inputs,
-                    chunk_slots,
-                    lo,
-                    self.dt,
-                ));
+                // SAFETY: the pairs add only to this block's bodies past its head (`adds`),
+                // which no other thread reads or writes during the blocks: see above.
+                stats = stats.then(unsafe {
+                    linear_chunk_scattering(&self.inputs, chunk_slots, lo, self.dt, self.targets)
+                });
                 lo = hi;
             }
             touching[c - chunks.start] = stats.touching - before;
             if !self.in_head(c, chunks.start) {
-                let src = LoadSources {
-                    first,
-                    flags,
-                    out,
-                    extra: &[],
-                    ..self.incidences
+                let src = Scattered {
+                    targets: self.targets,
+                    walls: self.incidences,
                 };
                 let range = self.bodies_of(c);
                 let base = range.start;
@@ -341,6 +355,15 @@ impl World {
             n_blocks,
             &mut scratch.sweep_bounds,
         );
+        // Each sum is started in the sweep (`Sweep::block`) before any pair adds to it.
+        scratch.sweep_pair_sums.resize(n_bodies, PairSum::default());
+        mark_adds(
+            &plan,
+            n_bodies,
+            &scratch.sweep_bounds,
+            &mut scratch.sweep_adds,
+        );
+        let targets = ScatterTargets::new(&mut scratch.sweep_pair_sums, &scratch.sweep_adds);
         let incidences = LoadSources {
             body_start: &c.body_start,
             body_inc: &c.body_inc,
@@ -369,6 +392,7 @@ impl World {
             },
             incidences,
             bodies,
+            targets,
             n_bodies,
             dt,
             bounds: &scratch.sweep_bounds,
@@ -428,6 +452,20 @@ impl World {
 const PAIR_COST: u64 = 1;
 const TOUCHING_COST: u64 = 10;
 const BODY_COST: u64 = 8;
+
+/// Per body, whether the pairs of a sweep in blocks `bounds` add to its sum: the bodies past
+/// the heads (a head chunk's bodies gather after the blocks).
+fn mark_adds(plan: &SweepPlan, n_bodies: usize, bounds: &[usize], adds: &mut Vec<bool>) {
+    adds.clear();
+    adds.resize(n_bodies, false);
+    let len = plan.chunk_len;
+    for block in bounds.windows(2) {
+        for c in block[0]..block[1] {
+            let head = (plan.earliest_reach[c] as usize) < block[0] * len;
+            adds[c * len..((c + 1) * len).min(n_bodies)].fill(!head);
+        }
+    }
+}
 
 /// Split the chunks into `n_blocks` blocks of about equal work, by the touching pairs of the
 /// last step (`touching`): the packing's loaded bottom has many more than its top. Writes the
@@ -621,6 +659,7 @@ mod tests {
             chunk_len: 10,
             first_pair: (0..=8).map(|c| c * 20).collect(),
             earliest_reach: vec![u32::MAX; 8],
+            reach_end: (1..=8).collect(),
             pairs: 160,
         };
         let mut bounds = Vec::new();

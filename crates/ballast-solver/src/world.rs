@@ -83,6 +83,12 @@ impl WorldBuilder {
         if self.gravity_m_s2.iter().any(|g| !g.is_finite()) {
             return Err(SolverError::Setup("gravity_m_s2 is not finite".into()));
         }
+        if !(self.skin_fraction.is_finite() && self.skin_fraction >= 0.0) {
+            return Err(SolverError::Setup(format!(
+                "skin_fraction must be finite and >= 0 (got {})",
+                self.skin_fraction
+            )));
+        }
         let nm = self.materials.len();
         let mut bodies = Bodies::default();
         let mut spheres = Spheres::default();
@@ -226,6 +232,10 @@ pub(crate) struct Scratch {
     pub sweep_touching: Vec<u32>,
     /// The blocks of the last sweep (first chunk of each, and the end).
     pub sweep_bounds: Vec<usize>,
+    /// Per body, its weight and the sum of its pairs as a sweep's pairs add them.
+    pub sweep_pair_sums: Vec<crate::scatter::PairSum>,
+    /// Per body, whether a sweep's pairs add to its sum (else it gathers: a head's).
+    pub sweep_adds: Vec<bool>,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
