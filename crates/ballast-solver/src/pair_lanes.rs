@@ -233,8 +233,10 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         let (ri, rj) = (F2::new(ra.0, rb.0), F2::new(ra.1, rb.1));
         let (depth, normal, point) =
             sphere_sphere_x2(V2::new(xa.0, xb.0), ri, V2::new(xa.1, xb.1), rj);
-        let vi = V2::new(va.0, vb.0) + V2::new(wa.0, wb.0).cross(point - V2::new(pa.0, pb.0));
-        let vj = V2::new(va.1, vb.1) + V2::new(wa.1, wb.1).cross(point - V2::new(pa.1, pb.1));
+        // The contact point from each body's centre of mass.
+        let (arm_i, arm_j) = (point - V2::new(pa.0, pb.0), point - V2::new(pa.1, pb.1));
+        let vi = V2::new(va.0, vb.0) + V2::new(wa.0, wb.0).cross(arm_i);
+        let vj = V2::new(va.1, vb.1) + V2::new(wa.1, wb.1).cross(arm_j);
         let mut fs = V2::new(shear[ka], shear[kb]);
         let (force, slip) = force_without_dashpots_x2(
             F2::new(ca.0, cb.0),
@@ -246,10 +248,13 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
             dt,
             &mut fs,
         );
+        // The torques of `force` about the two centres (on `i` it is the negative of the
+        // first), for the sums where the loop scatters.
+        let torques = SCATTER.then(|| (arm_i.cross(force).lanes(), arm_j.cross(force).lanes()));
         let (fs, force, point) = (fs.lanes(), force.lanes(), point.lanes());
         let (depth, slip) = (depth.lanes(), slip.lanes());
         let radii = [ra.0.min(ra.1), rb.0.min(rb.1)];
-        let (bodies, centres) = ([ba, bb], [pa, pb]);
+        let bodies = [ba, bb];
         for (l, k) in [ka, kb].into_iter().enumerate().take(1 + usize::from(two)) {
             st.note(false, depth[l], radii[l], base + k);
             shear[k] = fs[l];
@@ -260,10 +265,10 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
                 depth: depth[l],
             };
             flags[k] = LIVE | TOUCHING;
-            if SCATTER {
+            if let Some((ti, tj)) = torques {
                 // SAFETY: the bodies are below `w.kin.len()` (`gather`), the targets' length;
                 // the rest as the caller guarantees.
-                unsafe { targets.add_pair(bodies[l], centres[l], force[l], point[l], slip[l]) };
+                unsafe { targets.add_pair(bodies[l], force[l], (ti[l], tj[l]), slip[l]) };
             }
         }
         t += 2;

@@ -84,9 +84,13 @@ impl ScatterTargets {
         };
     }
 
-    /// Add the result of a touching pair of bodies `bi` and `bj` (centres of mass `xi`, `xj`):
-    /// `force` on `j` at `point`, slip energy `friction`. The same operations as
-    /// `body_load`'s for each side.
+    /// Add the result of a touching pair of bodies `bi` and `bj`: `force` on `j`, its torques
+    /// `(ti, tj)` about the centres of mass of `i` and `j` (`(point − x) × force` each), slip
+    /// energy `friction`.
+    ///
+    /// `body_load` adds `(point − x_i) × (−force)` on the `i` side; subtracting `ti` instead
+    /// gives a term that differs from it at most in the sign of a zero, which changes no bit of
+    /// a sum that starts from +0 (a sum of such terms is never −0).
     ///
     /// # Safety
     /// `bi, bj < self.len()`, and no other thread reads or writes the sums of the bodies that
@@ -95,23 +99,21 @@ impl ScatterTargets {
     pub(crate) unsafe fn add_pair(
         &self,
         (bi, bj): (usize, usize),
-        (xi, xj): (Vec3, Vec3),
         force: Vec3,
-        point: Vec3,
+        (ti, tj): (Vec3, Vec3),
         friction: f64,
     ) {
         let half = 0.5 * friction;
         if *self.adds.add(bi) {
             let s = &mut *self.sums.add(bi);
-            let fk = -force;
-            s.force += fk;
-            s.torque += (point - xi).cross(&fk);
+            s.force += -force;
+            s.torque -= ti;
             s.slip += half;
         }
         if *self.adds.add(bj) {
             let s = &mut *self.sums.add(bj);
             s.force += force;
-            s.torque += (point - xj).cross(&force);
+            s.torque += tj;
             s.slip += half;
         }
     }
