@@ -185,7 +185,8 @@ struct BodyState<'a> {
 
 /// Advance one body by a leapfrog step under its unbalanced `force` and `torque` (`dashpot`:
 /// their dashpot parts, `None` when there are none). Returns the energy removed by local
-/// damping and dashpots, or NaN when the body is not finite or left the domain.
+/// damping and dashpots (whether the body is still finite and in the domain is
+/// [`left_the_run`]'s, asked by the chunk).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn advance(
@@ -266,23 +267,21 @@ fn advance(
         *applied_f = f;
         *applied_t = t;
     }
+    dissipated
+}
+
+/// Whether a free body now at `x`, moving at `v` and `w`, is not finite or left the domain.
+#[inline(always)]
+fn left_the_run(m: &Motion, x: &Vec3, v: &Vec3, w: &Vec3) -> bool {
     let outside = m.domain.is_some_and(|(lo, hi)| {
         x.x < lo.x || x.y < lo.y || x.z < lo.z || x.x > hi.x || x.y > hi.y || x.z > hi.z
     });
-    let finite = x.x.is_finite()
-        & x.y.is_finite()
-        & x.z.is_finite()
-        & v.x.is_finite()
-        & v.y.is_finite()
-        & v.z.is_finite()
-        & w.x.is_finite()
-        & w.y.is_finite()
-        & w.z.is_finite();
-    if finite && !outside {
-        dissipated
-    } else {
-        f64::NAN
-    }
+    let finite = x
+        .iter()
+        .chain(v.iter())
+        .chain(w.iter())
+        .all(|c| c.is_finite());
+    !finite || outside
 }
 
 impl World {
@@ -497,6 +496,10 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     let g = pass.g;
     // Kept local and stored once: neighbouring chunks' sums share cache lines.
     let mut sums = BodyChunk::default();
+    // The sum of every moved state: finite exactly when every state is (the states of a run
+    // are far below 1e300, so a sum of them does not overflow; if one did, the check below
+    // would only look again).
+    let mut probe = Vec3::zeros();
     for i in 0..n {
         let k = base + i;
         let dashpot = if SUM_LOADS {
@@ -531,11 +534,31 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
             &torque[i],
             dashpot,
         );
+        probe += x[i] + v[i] + w[i];
         // A bad body poisons the chunk's sum; remember the first one for the message.
         if d.is_nan() && sums.bad.is_none() {
             sums.bad = Some(k as u32);
         }
         sums.dissipated += d;
+    }
+    // The first free body that is not finite or left the domain, if it comes before the first
+    // with a NaN dissipation: looked for only when some state is not finite, or the world has
+    // a domain.
+    let first_slow = pass.first_slow;
+    if !probe.iter().all(|c| c.is_finite()) || pass.motion.domain.is_some() {
+        let before = sums.bad.map_or(n, |k| k as usize - base);
+        let m = |k: usize| {
+            if k < first_slow {
+                &pass.motion
+            } else {
+                &pass.slow_motion
+            }
+        };
+        if let Some(i) =
+            (0..before).find(|&i| !fixed[i] && left_the_run(m(base + i), &x[i], &v[i], &w[i]))
+        {
+            sums.bad = Some((base + i) as u32);
+        }
     }
     sums
 }

@@ -247,3 +247,45 @@ fn a_run_that_goes_unstable_stops_and_says_where() {
     let err = (0..10_000).find_map(|_| w.step().err()).expect("must stop");
     assert!(err.to_string().contains("body 0 left the domain"), "{err}");
 }
+
+/// A body whose state turns non-finite stops the step that moves it, and the message names
+/// the first such body in body order, whatever chunk of the body pass it is in (each chunk
+/// looks for it only when the sum of its states is not finite), and is not a fixed body's.
+#[test]
+fn a_body_that_turns_non_finite_is_named() {
+    let world = || {
+        let mut b = builder(vec![material("glass", 1e6, 1e6, 0.5, 0.0)], 1e-6);
+        for k in 0..900 {
+            let c = Vec3::new((k % 30) as f64, (k / 30) as f64, 0.0) * 0.05;
+            b.bodies.push(sphere_at(0.01, 0, c, Vec3::zeros()));
+        }
+        b.gravity_m_s2 = Vec3::zeros();
+        let mut w = b.build().unwrap();
+        w.step().unwrap();
+        w
+    };
+    for (bad, value) in [
+        (vec![437], f64::NAN),
+        (vec![612, 23], f64::INFINITY),
+        (vec![899], -f64::INFINITY),
+    ] {
+        let mut w = world();
+        for &k in &bad {
+            w.bodies.vel[k].y = value;
+        }
+        let text = w
+            .step()
+            .expect_err("a non-finite body stops the step")
+            .to_string();
+        let first = bad.iter().min().unwrap();
+        assert!(
+            text.contains(&format!("body {first} has a non-finite")),
+            "{bad:?}: {text}"
+        );
+    }
+    // A spin alone turns the body's state non-finite too.
+    let mut w = world();
+    w.bodies.omega[300].z = f64::NAN;
+    let text = w.step().expect_err("a NaN spin stops the step").to_string();
+    assert!(text.contains("body 300"), "{text}");
+}
