@@ -23,7 +23,7 @@ pub(crate) const EXTRA: u8 = 4;
 
 /// What the per-body sums read of a touching sphere pair: one cache line.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-#[repr(align(64))]
+#[repr(C, align(64))]
 pub(crate) struct PairForce {
     /// Force on `j`, N.
     pub force: Vec3,
@@ -34,6 +34,9 @@ pub(crate) struct PairForce {
     /// Overlap depth, m.
     pub depth: f64,
 }
+
+// `pair_lanes::stream` writes it as eight f64 in this order.
+const _: () = assert!(std::mem::size_of::<PairForce>() == 64);
 
 /// The parts of a sphere pair's result that the linear law without dashpots leaves at zero,
 /// stored apart and only when one is not (flag `EXTRA`), so the common contact writes and

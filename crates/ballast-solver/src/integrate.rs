@@ -8,6 +8,7 @@
 //! with v the current (half-step) velocity component, taken relative to the world's
 //! [`crate::DampingReference`] where it has one.
 
+use ballast_contact::lanes::F2;
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
 
@@ -372,6 +373,7 @@ impl World {
             iso: &b.isotropic,
             fixed: &b.fixed,
             damp: &self.scratch.damp,
+            plain_chunks: !self.scratch.no_plain_chunks,
         };
         (
             b.pos[..active].par_chunks_mut(chunk_len),
@@ -463,6 +465,34 @@ pub(crate) struct PassInputs<'a> {
     pub fixed: &'a [bool],
     /// Dashpot parts summed before the pass (read with `DASHPOTS` and not `SUM_LOADS`).
     pub damp: &'a [(Vec3, Vec3)],
+    /// Move a chunk of free spheres at once where the motion allows ([`PassInputs::plain`]).
+    pub plain_chunks: bool,
+}
+
+/// `(dt / a, dt / b)` in one division of the two lanes: the quotients are those of two
+/// divisions, rounded alike, in half the divider's time (which held a fifth of a plain chunk's
+/// samples).
+#[inline(always)]
+fn dt_over(dt: f64, a: f64, b: f64) -> (f64, f64) {
+    let [qa, qb] = (F2::splat(dt) / F2::new(a, b)).lanes();
+    (qa, qb)
+}
+
+impl PassInputs<'_> {
+    /// Whether the chunk of bodies `base..` (their `iso` and `fixed` flags) holds free spheres
+    /// alone, moved by a motion without local damping or turns of spheres: `advance` then
+    /// takes the same branches for each, and the chunk takes them once.
+    #[inline(always)]
+    fn plain(&self, base: usize, iso: &[bool], fixed: &[bool]) -> bool {
+        let m = &self.motion;
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let undamped = !(m.alpha > 0.0);
+        self.plain_chunks
+            && undamped
+            && !m.sphere_turn
+            && base + iso.len() <= self.first_slow
+            && iso.iter().zip(fixed).all(|(&i, &f)| i & !f)
+    }
 }
 
 /// Advance the bodies `base..` of one chunk (see `World::body_pass` for `SUM_LOADS` and
@@ -494,6 +524,27 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     let (force, torque) = (&mut force[..n], &mut torque[..n]);
     let (af, at) = (&mut af[..n], &mut at[..n]);
     let g = pass.g;
+    if !DASHPOTS && pass.plain(base, iso, fixed) {
+        let dt = pass.motion.dt;
+        let mut sums = BodyChunk::default();
+        let mut probe = Vec3::zeros();
+        for i in 0..n {
+            if SUM_LOADS {
+                let l = src.load::<false>(base + i, x[i], g * mass[i], (force[i], torque[i]));
+                force[i] = l.force;
+                torque[i] = l.torque;
+                sums.slip += l.slip;
+            }
+            // `advance`'s operations for a free sphere without local damping, in its order
+            // (its dissipation, +0 each, leaves the chunk's sum at +0).
+            let (dt_over_m, dt_over_i) = dt_over(dt, mass[i], inertia[i].x);
+            v[i] += force[i] * dt_over_m;
+            x[i] += v[i] * dt;
+            w[i] += torque[i] * dt_over_i;
+            probe += x[i] + v[i] + w[i];
+        }
+        return look_for_bad(pass, base, sums, probe, fixed, x, v, w);
+    }
     // Kept local and stored once: neighbouring chunks' sums share cache lines.
     let mut sums = BodyChunk::default();
     // The sum of every moved state: finite exactly when every state is (the states of a run
@@ -503,7 +554,7 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     for i in 0..n {
         let k = base + i;
         let dashpot = if SUM_LOADS {
-            let l = src.load::<DASHPOTS>(k, x[i], g * mass[i]);
+            let l = src.load::<DASHPOTS>(k, x[i], g * mass[i], (force[i], torque[i]));
             force[i] = l.force;
             torque[i] = l.torque;
             sums.slip += l.slip;
@@ -541,9 +592,25 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
         }
         sums.dissipated += d;
     }
-    // The first free body that is not finite or left the domain, if it comes before the first
-    // with a NaN dissipation: looked for only when some state is not finite, or the world has
-    // a domain.
+    look_for_bad(pass, base, sums, probe, fixed, x, v, w)
+}
+
+/// A chunk's `sums`, with the first free body that is not finite or left the domain if it
+/// comes before the first with a NaN dissipation: looked for only when some state is not
+/// finite (`probe`, the sum of the chunk's moved states), or the world has a domain.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn look_for_bad(
+    pass: &PassInputs,
+    base: usize,
+    mut sums: BodyChunk,
+    probe: Vec3,
+    fixed: &[bool],
+    x: &[Vec3],
+    v: &[Vec3],
+    w: &[Vec3],
+) -> BodyChunk {
+    let n = x.len();
     let first_slow = pass.first_slow;
     if !probe.iter().all(|c| c.is_finite()) || pass.motion.domain.is_some() {
         let before = sums.bad.map_or(n, |k| k as usize - base);

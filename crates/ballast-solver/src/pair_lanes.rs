@@ -258,12 +258,17 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         for (l, k) in [ka, kb].into_iter().enumerate().take(1 + usize::from(two)) {
             st.note(false, depth[l], radii[l], base + k);
             shear[k] = fs[l];
-            out[k] = PairForce {
+            let result = PairForce {
                 force: force[l],
                 point: point[l],
                 friction: slip[l],
                 depth: depth[l],
             };
+            if SCATTER {
+                stream(&mut out[k], result);
+            } else {
+                out[k] = result;
+            }
             flags[k] = LIVE | TOUCHING;
             if let Some((ti, tj)) = torques {
                 // SAFETY: the bodies are below `w.kin.len()` (`gather`), the targets' length;
@@ -273,8 +278,48 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         }
         t += 2;
     }
+    if SCATTER {
+        fence_streams();
+    }
     st.touching = n_touching as u32;
     st
+}
+
+/// Store `r` into `slot` past the caches (one whole line: `PairForce` is 64 bytes, aligned
+/// to 64), where the processor has SSE2. Why: in a sweep the bodies get a pair's result from
+/// their sums, and only the heads (and readers after the step) read the slot, so an ordinary
+/// store's read of the line it overwrites was one more stream of the step. Visible to other
+/// threads after [`fence_streams`].
+#[inline(always)]
+fn stream(slot: &mut PairForce, r: PairForce) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_set_pd, _mm_stream_pd};
+        let p = (slot as *mut PairForce).cast::<f64>();
+        // SAFETY: `slot` is a valid, 64-byte aligned PairForce of eight f64 (four aligned
+        // 16-byte halves); SSE2 is part of the x86-64 baseline.
+        unsafe {
+            _mm_stream_pd(p, _mm_set_pd(r.force.y, r.force.x));
+            _mm_stream_pd(p.add(2), _mm_set_pd(r.point.x, r.force.z));
+            _mm_stream_pd(p.add(4), _mm_set_pd(r.point.z, r.point.y));
+            _mm_stream_pd(p.add(6), _mm_set_pd(r.depth, r.friction));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        *slot = r;
+    }
+}
+
+/// Order the streamed stores before any later store (and so before the pool's handing over of
+/// the work to another thread).
+#[inline(always)]
+fn fence_streams() {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of the x86-64 baseline.
+    unsafe {
+        std::arch::x86_64::_mm_sfence();
+    }
 }
 
 #[cfg(test)]

@@ -18,51 +18,59 @@ use ballast_core::Vec3;
 
 use crate::accumulate::{body_load, finish_load, BodyLoad, LoadSources};
 
-/// One body's weight and the sum of its sphere pairs this step, summed as the pairs come. One
-/// cache line per body.
-#[repr(C, align(64))]
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct PairSum {
-    /// The body's weight and the sum of the pairs' forces on it, N.
-    pub force: Vec3,
-    /// Sum of their torques about the body's centre of mass, N·m.
-    pub torque: Vec3,
-    /// Half of each pair's slip energy, J.
-    pub slip: f64,
-}
-
-/// Where the pair loop of a sweep adds its results: each body's [`PairSum`], and whether
-/// pairs add to it there (`false`: it gathers in its body pass).
+/// Where the pair loop of a sweep adds its results: each body's force and torque (the
+/// bodies' own arrays, which the body pass then finishes in place), its slip energy, and
+/// whether pairs add to it there (`false`: it gathers in its body pass).
+///
+/// Why the bodies' own arrays: the body pass writes them anyway, so a sum kept there costs no
+/// cache line of its own (a separate 64-byte sum per body was one more stream of the step).
 #[derive(Clone, Copy)]
 pub(crate) struct ScatterTargets {
-    sums: *mut PairSum,
+    force: *mut Vec3,
+    torque: *mut Vec3,
+    slip: *mut f64,
     adds: *const bool,
     len: usize,
 }
 
-// SAFETY: the sweep's plan gives each body's sum to one thread at a time (`sweep.rs`).
+// SAFETY: the sweep's plan gives each body's sums to one thread at a time (`sweep.rs`).
 unsafe impl Send for ScatterTargets {}
 unsafe impl Sync for ScatterTargets {}
 
 impl ScatterTargets {
     /// No bodies (for a pair loop that adds to no sums).
     pub(crate) const NONE: ScatterTargets = ScatterTargets {
-        sums: std::ptr::null_mut(),
+        force: std::ptr::null_mut(),
+        torque: std::ptr::null_mut(),
+        slip: std::ptr::null_mut(),
         adds: std::ptr::null(),
         len: 0,
     };
 
-    /// The sums `sums` and the choice `adds` of the same bodies.
-    pub(crate) fn new(sums: &mut [PairSum], adds: &[bool]) -> Self {
+    /// The force and torque arrays `force` and `torque`, the slip sums `slip` and the choice
+    /// `adds` of the same bodies.
+    ///
+    /// # Safety
+    /// `force` and `torque` point to `slip.len()` elements each, valid while the targets are
+    /// used, and read or written otherwise only as [`ScatterTargets::start`] and
+    /// [`ScatterTargets::add_pair`] require.
+    pub(crate) unsafe fn new(
+        force: *mut Vec3,
+        torque: *mut Vec3,
+        slip: &mut [f64],
+        adds: &[bool],
+    ) -> Self {
         assert_eq!(
-            sums.len(),
+            slip.len(),
             adds.len(),
-            "pair sums and targets of different lengths"
+            "slip sums and targets of different lengths"
         );
         ScatterTargets {
-            sums: sums.as_mut_ptr(),
+            force,
+            torque,
+            slip: slip.as_mut_ptr(),
             adds: adds.as_ptr(),
-            len: sums.len(),
+            len: slip.len(),
         }
     }
 
@@ -71,17 +79,25 @@ impl ScatterTargets {
         self.len
     }
 
-    /// Start body `k`'s sum from its weight `weight`.
+    /// Start body `k`'s sums: its force from its weight `weight`, its torque and slip from
+    /// zero.
     ///
     /// # Safety
-    /// `k < self.len()`, and no other thread reads or writes body `k`'s sum meanwhile.
+    /// `k < self.len()`, and no other thread reads or writes body `k`'s sums meanwhile.
     #[inline(always)]
     pub(crate) unsafe fn start(&self, k: usize, weight: Vec3) {
-        *self.sums.add(k) = PairSum {
-            force: weight,
-            torque: Vec3::zeros(),
-            slip: 0.0,
-        };
+        *self.force.add(k) = weight;
+        *self.torque.add(k) = Vec3::zeros();
+        *self.slip.add(k) = 0.0;
+    }
+
+    /// Body `k`'s slip sum.
+    ///
+    /// # Safety
+    /// `k < self.len()`, and no other thread writes it meanwhile.
+    #[inline(always)]
+    pub(crate) unsafe fn slip(&self, k: usize) -> f64 {
+        *self.slip.add(k)
     }
 
     /// Add the result of a touching pair of bodies `bi` and `bj`: `force` on `j`, its torques
@@ -105,35 +121,46 @@ impl ScatterTargets {
     ) {
         let half = 0.5 * friction;
         if *self.adds.add(bi) {
-            let s = &mut *self.sums.add(bi);
-            s.force += -force;
-            s.torque -= ti;
-            s.slip += half;
+            *self.force.add(bi) += -force;
+            *self.torque.add(bi) -= ti;
+            *self.slip.add(bi) += half;
         }
         if *self.adds.add(bj) {
-            let s = &mut *self.sums.add(bj);
-            s.force += force;
-            s.torque += tj;
-            s.slip += half;
+            *self.force.add(bj) += force;
+            *self.torque.add(bj) += tj;
+            *self.slip.add(bj) += half;
         }
     }
 }
 
 /// How the body pass gets a body's load.
 pub(crate) trait BodyLoads {
-    /// The load of body `k` (centre of mass `x`, weight `weight`).
-    fn load<const EXTRAS: bool>(&self, k: usize, x: Vec3, weight: Vec3) -> BodyLoad;
+    /// The load of body `k` (centre of mass `x`, weight `weight`; `summed`: its force and
+    /// torque arrays' values now, which hold its pair sums where the pairs added to them).
+    fn load<const EXTRAS: bool>(
+        &self,
+        k: usize,
+        x: Vec3,
+        weight: Vec3,
+        summed: (Vec3, Vec3),
+    ) -> BodyLoad;
 }
 
 impl BodyLoads for LoadSources<'_> {
     #[inline(always)]
-    fn load<const EXTRAS: bool>(&self, k: usize, x: Vec3, weight: Vec3) -> BodyLoad {
+    fn load<const EXTRAS: bool>(
+        &self,
+        k: usize,
+        x: Vec3,
+        weight: Vec3,
+        _: (Vec3, Vec3),
+    ) -> BodyLoad {
         body_load::<EXTRAS>(self, k, x, weight)
     }
 }
 
-/// The loads of bodies whose pairs added to their [`PairSum`]s (started from their weights),
-/// finished with the body's walls.
+/// The loads of bodies whose pairs added to their force and torque (started from their
+/// weights) and slip sums, finished with the body's walls.
 pub(crate) struct Scattered<'a> {
     pub targets: ScatterTargets,
     /// The wall results and incidences (the pair ones are not read).
@@ -142,16 +169,22 @@ pub(crate) struct Scattered<'a> {
 
 impl BodyLoads for Scattered<'_> {
     #[inline(always)]
-    fn load<const EXTRAS: bool>(&self, k: usize, x: Vec3, _weight: Vec3) -> BodyLoad {
+    fn load<const EXTRAS: bool>(
+        &self,
+        k: usize,
+        x: Vec3,
+        _weight: Vec3,
+        (force, torque): (Vec3, Vec3),
+    ) -> BodyLoad {
         assert!(!EXTRAS, "pairs with extra parts do not scatter");
         assert!(k < self.targets.len, "body {k} beyond the pair sums");
-        // SAFETY: k < len; the sweep's plan gives body k's sum to this thread alone now.
-        let s = unsafe { *self.targets.sums.add(k) };
+        // SAFETY: k < len; the sweep's plan gives body k's sums to this thread alone now.
+        let slip = unsafe { self.targets.slip(k) };
         let l = BodyLoad {
-            force: s.force,
-            torque: s.torque,
+            force,
+            torque,
             dashpot: (Vec3::zeros(), Vec3::zeros()),
-            slip: s.slip,
+            slip,
         };
         finish_load::<false>(l, &self.walls, k, x)
     }

@@ -33,7 +33,7 @@ use crate::accumulate::{
 use crate::contacts::{PairForce, SweepPlan};
 use crate::integrate::{advance_chunk, BodyChunk, ChunkState, PassInputs};
 use crate::pair_lanes::{linear_chunk_scattering, ChunkSlots};
-use crate::scatter::{PairSum, ScatterTargets, Scattered};
+use crate::scatter::{ScatterTargets, Scattered};
 use crate::{SolverError, World};
 use ballast_core::{Quat, Vec3};
 
@@ -356,14 +356,23 @@ impl World {
             &mut scratch.sweep_bounds,
         );
         // Each sum is started in the sweep (`Sweep::block`) before any pair adds to it.
-        scratch.sweep_pair_sums.resize(n_bodies, PairSum::default());
+        scratch.sweep_slip.resize(n_bodies, 0.0);
         mark_adds(
             &plan,
             n_bodies,
             &scratch.sweep_bounds,
             &mut scratch.sweep_adds,
         );
-        let targets = ScatterTargets::new(&mut scratch.sweep_pair_sums, &scratch.sweep_adds);
+        // SAFETY: the body arrays hold `n_bodies` each (`SharedBodies::of`); the pairs add to
+        // a body's force and torque, and its chunk is moved, as the sweep's plan says (below).
+        let targets = unsafe {
+            ScatterTargets::new(
+                bodies.force,
+                bodies.torque,
+                &mut scratch.sweep_slip,
+                &scratch.sweep_adds,
+            )
+        };
         let incidences = LoadSources {
             body_start: &c.body_start,
             body_inc: &c.body_inc,
@@ -389,6 +398,7 @@ impl World {
                 iso: &b.isotropic,
                 fixed: &b.fixed,
                 damp: &[],
+                plain_chunks: !scratch.no_plain_chunks,
             },
             incidences,
             bodies,
@@ -509,7 +519,8 @@ mod tests {
     use crate::test_scenes::{jitter, sphere_pair, undamped};
     use crate::{BodyDef, WallDef, World, WorldBuilder};
 
-    /// About 4 000 spheres of radii 1.5–6 mm (and a clump in every 25 bodies) on a jittered
+    /// About 4 000 spheres of radii 1.5–6 mm (and a clump in every 25 bodies of the lower half,
+    /// so that chunks of free spheres alone and chunks with clumps both occur) on a jittered
     /// lattice closer than their diameters, moving at random, under gravity in a box of planes
     /// with a lid moving down; every pair of the linear law without dashpots.
     fn scene(local_damping: f64) -> WorldBuilder {
@@ -527,7 +538,7 @@ mod tests {
                 (k / (nx * ny)) as f64 + 0.5,
             ) * pitch
                 + jitter(&mut rng, 5e-4);
-            let mut def = if k % 25 == 7 {
+            let mut def = if k % 25 == 7 && k < nx * ny * nz / 2 {
                 let q = Quat::from_euler_angles(rng.range(0.0, 3.0), rng.range(0.0, 3.0), 0.0);
                 BodyDef::clump(template.clone(), rock, c, q)
             } else {
@@ -590,8 +601,15 @@ mod tests {
         v
     }
 
-    /// Run `steps` steps in a pool of `threads`, sweeping or not; the bits after every tenth.
-    fn run(b: &WorldBuilder, threads: usize, sweep: bool, steps: usize) -> (Vec<Vec<u64>>, u64) {
+    /// Run `steps` steps in a pool of `threads`, sweeping or not, moving chunks of free spheres
+    /// at once (`plain`) or not; the bits after every tenth.
+    fn run(
+        b: &WorldBuilder,
+        threads: usize,
+        sweep: bool,
+        plain: bool,
+        steps: usize,
+    ) -> (Vec<Vec<u64>>, u64) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
@@ -599,6 +617,20 @@ mod tests {
         pool.install(|| {
             let mut w = b.build().unwrap();
             w.sweep = sweep;
+            w.scratch.no_plain_chunks = !plain;
+            if plain {
+                // Both kinds of chunk occur.
+                let len = crate::accumulate::body_chunk(w.bodies.len(), w.spheres.len());
+                let b = &w.bodies;
+                let free_spheres = |c: &[bool], f: &[bool]| c.iter().zip(f).all(|(&i, &f)| i & !f);
+                let kinds: Vec<bool> = b
+                    .isotropic
+                    .chunks(len)
+                    .zip(b.fixed.chunks(len))
+                    .map(|(i, f)| free_spheres(i, f))
+                    .collect();
+                assert!(kinds.contains(&true) && kinds.contains(&false), "{kinds:?}");
+            }
             let mut out = Vec::new();
             for s in 0..steps {
                 if sweep {
@@ -630,20 +662,25 @@ mod tests {
     }
 
     /// The sweep gives the bits of the pair loop and then the body pass, with and without
-    /// local damping, for any number of blocks (threads), across neighbour-list rebuilds.
+    /// local damping, for any number of blocks (threads), across neighbour-list rebuilds; and
+    /// chunks of free spheres moved at once give the bits of each body moved by `advance`.
     #[test]
     fn a_sweep_gives_the_bits_of_the_two_passes() {
-        for damping in [0.0, 0.3] {
-            let b = scene(damping);
-            let (two_pass, rebuilds) = run(&b, 2, false, 120);
+        // Chunks of free spheres move at once without local damping and turns of spheres.
+        for (damping, turns) in [(0.0, false), (0.0, true), (0.3, false)] {
+            let mut b = scene(damping);
+            b.sphere_orientation = turns;
+            let (two_pass, rebuilds) = run(&b, 2, false, false, 120);
             assert!(rebuilds > 2, "the run must rebuild its lists ({rebuilds})");
-            for threads in [1, 2, 3, 5] {
-                let (swept, r) = run(&b, threads, true, 120);
+            let runs = [(2, false), (1, true), (2, true), (3, true), (5, true)];
+            for (threads, sweep) in runs {
+                let (swept, r) = run(&b, threads, sweep, true, 120);
                 assert_eq!(r, rebuilds);
                 for (k, (a, s)) in two_pass.iter().zip(&swept).enumerate() {
                     assert!(
                         a == s,
-                        "damping {damping}, {threads} threads: bits differ after step {}",
+                        "damping {damping}, turns {turns}, {threads} threads, sweep {sweep}: bits differ \
+                         after step {}",
                         10 * k + 9
                     );
                 }

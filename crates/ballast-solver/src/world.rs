@@ -216,6 +216,9 @@ fn check_wall(k: usize, w: &WallDef) -> Result<(), SolverError> {
 
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Scratch {
+    /// Move every body by the general `integrate::advance`, never a chunk of free spheres at
+    /// once (for tests that compare the two).
+    pub no_plain_chunks: bool,
     pub chunk_stats: Vec<crate::accumulate::ChunkStats>,
     /// The same for the sphere–wall pairs.
     pub wall_chunk_stats: Vec<crate::accumulate::ChunkStats>,
@@ -232,8 +235,9 @@ pub(crate) struct Scratch {
     pub sweep_touching: Vec<u32>,
     /// The blocks of the last sweep (first chunk of each, and the end).
     pub sweep_bounds: Vec<usize>,
-    /// Per body, its weight and the sum of its pairs as a sweep's pairs add them.
-    pub sweep_pair_sums: Vec<crate::scatter::PairSum>,
+    /// Per body, the slip energy of its pairs as a sweep's pairs add them (their forces and
+    /// torques go to the bodies' own arrays).
+    pub sweep_slip: Vec<f64>,
     /// Per body, whether a sweep's pairs add to its sum (else it gathers: a head's).
     pub sweep_adds: Vec<bool>,
 }
