@@ -431,18 +431,28 @@ impl World {
             extra: &c.extra,
             ..incidences
         };
-        scratch
-            .body_chunks
+        // One work item per head chunk: a block's head is a run of neighbouring chunks, which
+        // a split of all the chunks would leave to one thread.
+        let heads = &mut scratch.sweep_heads;
+        heads.clear();
+        heads.extend(
+            (0..n_chunks)
+                .filter(|&c| sweep.is_head(c))
+                .map(|c| (c, BodyChunk::default())),
+        );
+        heads
             .par_iter_mut()
-            .enumerate()
-            .filter(|(chunk, _)| sweep.is_head(*chunk))
+            .with_max_len(1)
             .for_each(|(chunk, sums)| {
-                let range = sweep.bodies_of(chunk);
+                let range = sweep.bodies_of(*chunk);
                 let base = range.start;
                 // SAFETY: every block is done; each head chunk is written by one item alone.
                 let state = unsafe { sweep.bodies.chunk(range) };
                 *sums = advance_chunk::<true, false>(&sweep.pass, &all, base, state);
             });
+        for &(chunk, sums) in heads.iter() {
+            scratch.body_chunks[chunk] = sums;
+        }
         self.contacts.sweep = Some(plan);
         // After the sweep, before the body pass's sums are booked: the ledger's order of the
         // two passes.

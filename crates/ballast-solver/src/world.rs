@@ -235,6 +235,8 @@ pub(crate) struct Scratch {
     pub sweep_touching: Vec<u32>,
     /// The blocks of the last sweep (first chunk of each, and the end).
     pub sweep_bounds: Vec<usize>,
+    /// The head chunks of the last sweep, with their body-pass sums.
+    pub sweep_heads: Vec<(usize, crate::integrate::BodyChunk)>,
     /// Per body, the slip energy of its pairs as a sweep's pairs add them (their forces and
     /// torques go to the bodies' own arrays).
     pub sweep_slip: Vec<f64>,
