@@ -79,6 +79,10 @@ pub struct BenchArgs {
     /// always uses 0.5).
     #[arg(long, default_value_t = 0.5)]
     pub skin_fraction: f64,
+    /// Measure the machine's memory stream and dependent arithmetic with each thread count
+    /// before and after the beds (`probe.rs`), so a figure says in which state the machine was.
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    pub probe: bool,
     /// Also write the settled sphere bed as a LAMMPS/LIGGGHTS data file (atom_style granular).
     #[arg(long)]
     pub write_lammps: Option<PathBuf>,
@@ -650,11 +654,24 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         "shear bench: {} timed steps per measurement, threads {:?}, {} round(s), local damping {}, sphere orientation {}, sweep {}",
         args.steps, args.threads, args.rounds, args.local_damping, args.sphere_orientation, args.sweep
     );
+    probe_machine(&args, "before")?;
     if args.spheres > 0 {
         bench_bed(sphere_bed(args.spheres, args.seed), &args)?;
     }
     if args.clumps > 0 {
         bench_bed(clump_bed(args.clumps, args.seed), &args)?;
+    }
+    probe_machine(&args, "after")
+}
+
+/// Print the machine's state with each thread count of the bench (`--probe`).
+fn probe_machine(args: &BenchArgs, when: &str) -> Result<(), String> {
+    if !args.probe {
+        return Ok(());
+    }
+    println!("machine {when} the beds:");
+    for &t in &args.threads {
+        println!("  {}", crate::probe::probe(t)?);
     }
     Ok(())
 }

@@ -6,6 +6,7 @@ mod analyze;
 mod bench;
 mod checkpoint;
 mod outputs;
+mod probe;
 mod progress;
 mod run;
 mod simulate;

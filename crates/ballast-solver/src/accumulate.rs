@@ -291,13 +291,31 @@ impl<'a> BodyKinematics<'a> {
         self.len
     }
 
-    /// Velocity, spin and centre of mass of body `k`.
+    /// Velocity of body `k`.
     ///
     /// # Safety
     /// `k < self.len()`.
     #[inline(always)]
-    pub(crate) unsafe fn get_unchecked(&self, k: usize) -> (Vec3, Vec3, Vec3) {
-        (*self.vel.add(k), *self.omega.add(k), *self.pos.add(k))
+    pub(crate) unsafe fn vel(&self, k: usize) -> Vec3 {
+        *self.vel.add(k)
+    }
+
+    /// Spin of body `k`.
+    ///
+    /// # Safety
+    /// `k < self.len()`.
+    #[inline(always)]
+    pub(crate) unsafe fn omega(&self, k: usize) -> Vec3 {
+        *self.omega.add(k)
+    }
+
+    /// Centre of mass of body `k`.
+    ///
+    /// # Safety
+    /// `k < self.len()`.
+    #[inline(always)]
+    pub(crate) unsafe fn pos(&self, k: usize) -> Vec3 {
+        *self.pos.add(k)
     }
 }
 

@@ -491,7 +491,12 @@ impl PassInputs<'_> {
             && undamped
             && !m.sphere_turn
             && base + iso.len() <= self.first_slow
-            && iso.iter().zip(fixed).all(|(&i, &f)| i & !f)
+            // A fold without early exit, which the compiler turns into wide instructions (the
+            // chunks that qualify, which are most, read every flag anyway).
+            && iso
+                .iter()
+                .zip(fixed)
+                .fold(true, |all, (&i, &f)| all & i & !f)
     }
 }
 
@@ -528,20 +533,47 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
         let dt = pass.motion.dt;
         let mut sums = BodyChunk::default();
         let mut probe = Vec3::zeros();
-        for i in 0..n {
-            if SUM_LOADS {
-                let l = src.load::<false>(base + i, x[i], g * mass[i], (force[i], torque[i]));
-                force[i] = l.force;
-                torque[i] = l.torque;
-                sums.slip += l.slip;
-            }
-            // `advance`'s operations for a free sphere without local damping, in its order
-            // (its dissipation, +0 each, leaves the chunk's sum at +0).
+        // `advance`'s operations for a free sphere without local damping, in its order (its
+        // dissipation, +0 each, leaves the chunk's sum at +0).
+        let step = |i: usize, s: (&mut Vec3, &mut Vec3, &mut Vec3), (f, t): (&Vec3, &Vec3)| {
+            let (x, v, w) = s;
             let (dt_over_m, dt_over_i) = dt_over(dt, mass[i], inertia[i].x);
-            v[i] += force[i] * dt_over_m;
-            x[i] += v[i] * dt;
-            w[i] += torque[i] * dt_over_i;
-            probe += x[i] + v[i] + w[i];
+            *v += f * dt_over_m;
+            *x += *v * dt;
+            *w += t * dt_over_i;
+            *x + *v + *w
+        };
+        match src.scattered().filter(|_| SUM_LOADS) {
+            Some(sc) => {
+                // SAFETY: a `Scattered` source is a sweep's, whose plan gives these bodies'
+                // sums to this thread alone now.
+                unsafe { sc.add_walls(base, x, force, torque) };
+                for i in 0..n {
+                    // SAFETY: as above; `add_walls` checked `base + n` against the sums.
+                    sums.slip += unsafe { sc.targets.slip(base + i) };
+                    probe += step(
+                        i,
+                        (&mut x[i], &mut v[i], &mut w[i]),
+                        (&force[i], &torque[i]),
+                    );
+                }
+            }
+            None => {
+                for i in 0..n {
+                    if SUM_LOADS {
+                        let l =
+                            src.load::<false>(base + i, x[i], g * mass[i], (force[i], torque[i]));
+                        force[i] = l.force;
+                        torque[i] = l.torque;
+                        sums.slip += l.slip;
+                    }
+                    probe += step(
+                        i,
+                        (&mut x[i], &mut v[i], &mut w[i]),
+                        (&force[i], &torque[i]),
+                    );
+                }
+            }
         }
         return look_for_bad(pass, base, sums, probe, fixed, x, v, w);
     }

@@ -27,54 +27,72 @@ pub(crate) struct ChunkSlots<'a> {
     pub flags: &'a mut [u8],
 }
 
-/// What one touching pair `(i, j)` needs: radii, centres, the two bodies' velocities, spins
-/// and centres of mass, the pair's kn, ks and friction, and the two bodies.
-type Gathered = (
-    (f64, f64),
-    (Vec3, Vec3),
-    (Vec3, Vec3),
-    (Vec3, Vec3),
-    (Vec3, Vec3),
-    (f64, f64, f64),
-    (usize, usize),
-);
+// A chunk's slots are numbered in `u16`.
+const _: () = assert!(CHUNK <= u16::MAX as usize + 1);
 
+/// Two touching pairs, lane by lane: their spheres' radii and centres, their bodies'
+/// velocities, spins and centres of mass, their kn, ks and friction; and for each pair its
+/// bodies and its smaller radius.
+struct Gathered {
+    ri: F2,
+    rj: F2,
+    xi: V2,
+    xj: V2,
+    vi: V2,
+    vj: V2,
+    wi: V2,
+    wj: V2,
+    pi: V2,
+    pj: V2,
+    kn: F2,
+    ks: F2,
+    mu: F2,
+    bodies: [(usize, usize); 2],
+    radii: [f64; 2],
+}
+
+/// The pairs `a` (lane 0) and `b` (lane 1), each value put in its lanes as it is read. Why:
+/// read whole, pair after pair, the first pair's some twenty values waited in memory for the
+/// second's (the registers do not hold them all).
 #[inline(always)]
-fn gather(w: &PairInputs, (i, j): (u32, u32)) -> Gathered {
+fn gather(w: &PairInputs, a: (u32, u32), b: (u32, u32)) -> Gathered {
     let s = w.spheres;
-    let (i, j) = (i as usize, j as usize);
-    // SAFETY: i, j < the sphere count, the length of every sphere array (checked by the
-    // caller: the pair list against the spheres, the arrays against each other).
-    let (bi, bj, mi, mj) = unsafe {
-        (
-            *s.body.get_unchecked(i) as usize,
-            *s.body.get_unchecked(j) as usize,
-            *s.material.get_unchecked(i) as usize,
-            *s.material.get_unchecked(j) as usize,
-        )
-    };
-    let nb = w.kin.len();
-    assert!(
-        bi < nb && bj < nb,
-        "sphere of a body beyond the {nb} bodies"
-    );
-    let p = &w.params[mi * w.n_materials + mj];
-    // SAFETY: i, j as above; bi, bj < nb, the number of bodies `w.kin` reads.
+    let (ia, ja, ib, jb) = (a.0 as usize, a.1 as usize, b.0 as usize, b.1 as usize);
+    // SAFETY: the spheres are below the sphere count, the length of every sphere array
+    // (checked by the caller: the pair list against the spheres, the arrays against each
+    // other); the bodies below `w.kin.len()`, the number of bodies it reads (asserted).
     unsafe {
-        let (vel_i, omega_i, pos_i) = w.kin.get_unchecked(bi);
-        let (vel_j, omega_j, pos_j) = w.kin.get_unchecked(bj);
-        (
-            (*s.radius.get_unchecked(i), *s.radius.get_unchecked(j)),
-            (
-                Vec3::from(*s.pos.get_unchecked(i)),
-                Vec3::from(*s.pos.get_unchecked(j)),
-            ),
-            (vel_i, vel_j),
-            (omega_i, omega_j),
-            (pos_i, pos_j),
-            (p.kn_n_m, p.ks_n_m, p.friction),
-            (bi, bj),
-        )
+        let body = |k: usize| *s.body.get_unchecked(k) as usize;
+        let material = |k: usize| *s.material.get_unchecked(k) as usize;
+        let radius = |k: usize| *s.radius.get_unchecked(k);
+        let pos = |k: usize| Vec3::from(*s.pos.get_unchecked(k));
+        let bodies = [(body(ia), body(ja)), (body(ib), body(jb))];
+        let nb = w.kin.len();
+        assert!(
+            bodies.iter().all(|&(i, j)| i < nb && j < nb),
+            "sphere of a body beyond the {nb} bodies"
+        );
+        let pa = &w.params[material(ia) * w.n_materials + material(ja)];
+        let pb = &w.params[material(ib) * w.n_materials + material(jb)];
+        let [(bia, bja), (bib, bjb)] = bodies;
+        let k = &w.kin;
+        Gathered {
+            ri: F2::new(radius(ia), radius(ib)),
+            rj: F2::new(radius(ja), radius(jb)),
+            xi: V2::new(pos(ia), pos(ib)),
+            xj: V2::new(pos(ja), pos(jb)),
+            vi: V2::new(k.vel(bia), k.vel(bib)),
+            vj: V2::new(k.vel(bja), k.vel(bjb)),
+            wi: V2::new(k.omega(bia), k.omega(bib)),
+            wj: V2::new(k.omega(bja), k.omega(bjb)),
+            pi: V2::new(k.pos(bia), k.pos(bib)),
+            pj: V2::new(k.pos(bja), k.pos(bjb)),
+            kn: F2::new(pa.kn_n_m, pb.kn_n_m),
+            ks: F2::new(pa.ks_n_m, pb.ks_n_m),
+            mu: F2::new(pa.friction, pb.friction),
+            bodies,
+            radii: [radius(ia).min(radius(ja)), radius(ib).min(radius(jb))],
+        }
     }
 }
 
@@ -207,8 +225,9 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         // there (the body pass then stops on them).
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         let touches = !(dist2 >= rsum * rsum);
-        // `n_touching <= k < CHUNK <= u16::MAX + 1`.
-        touching[n_touching] = k as u16;
+        // SAFETY: `n_touching <= k < n <= CHUNK`, the length of `touching` (asserted above);
+        // `CHUNK <= u16::MAX + 1`.
+        unsafe { *touching.get_unchecked_mut(n_touching) = k as u16 };
         n_touching += usize::from(touches);
         // Not touching, but touched at its last evaluation: no result (its slots are not read
         // without a flag), and the next touch starts from rest.
@@ -228,33 +247,21 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         let ka = usize::from(touching[t]);
         let kb = usize::from(touching[(t + 1).min(n_touching - 1)]);
         let two = t + 1 < n_touching;
-        let (ra, xa, va, wa, pa, ca, ba) = gather(w, pairs[ka]);
-        let (rb, xb, vb, wb, pb, cb, bb) = gather(w, pairs[kb]);
-        let (ri, rj) = (F2::new(ra.0, rb.0), F2::new(ra.1, rb.1));
-        let (depth, normal, point) =
-            sphere_sphere_x2(V2::new(xa.0, xb.0), ri, V2::new(xa.1, xb.1), rj);
+        let g = gather(w, pairs[ka], pairs[kb]);
+        let (depth, normal, point) = sphere_sphere_x2(g.xi, g.ri, g.xj, g.rj);
         // The contact point from each body's centre of mass.
-        let (arm_i, arm_j) = (point - V2::new(pa.0, pb.0), point - V2::new(pa.1, pb.1));
-        let vi = V2::new(va.0, vb.0) + V2::new(wa.0, wb.0).cross(arm_i);
-        let vj = V2::new(va.1, vb.1) + V2::new(wa.1, wb.1).cross(arm_j);
+        let (arm_i, arm_j) = (point - g.pi, point - g.pj);
+        let vi = g.vi + g.wi.cross(arm_i);
+        let vj = g.vj + g.wj.cross(arm_j);
         let mut fs = V2::new(shear[ka], shear[kb]);
-        let (force, slip) = force_without_dashpots_x2(
-            F2::new(ca.0, cb.0),
-            F2::new(ca.1, cb.1),
-            F2::new(ca.2, cb.2),
-            normal,
-            depth,
-            vj - vi,
-            dt,
-            &mut fs,
-        );
+        let (force, slip) =
+            force_without_dashpots_x2(g.kn, g.ks, g.mu, normal, depth, vj - vi, dt, &mut fs);
         // The torques of `force` about the two centres (on `i` it is the negative of the
         // first), for the sums where the loop scatters.
         let torques = SCATTER.then(|| (arm_i.cross(force).lanes(), arm_j.cross(force).lanes()));
         let (fs, force, point) = (fs.lanes(), force.lanes(), point.lanes());
         let (depth, slip) = (depth.lanes(), slip.lanes());
-        let radii = [ra.0.min(ra.1), rb.0.min(rb.1)];
-        let bodies = [ba, bb];
+        let (radii, bodies) = (g.radii, g.bodies);
         for (l, k) in [ka, kb].into_iter().enumerate().take(1 + usize::from(two)) {
             st.note(false, depth[l], radii[l], base + k);
             shear[k] = fs[l];

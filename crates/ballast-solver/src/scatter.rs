@@ -100,6 +100,15 @@ impl ScatterTargets {
         *self.slip.add(k)
     }
 
+    /// Set body `k`'s slip sum.
+    ///
+    /// # Safety
+    /// `k < self.len()`, and no other thread reads or writes it meanwhile.
+    #[inline(always)]
+    unsafe fn set_slip(&self, k: usize, slip: f64) {
+        *self.slip.add(k) = slip;
+    }
+
     /// Add the result of a touching pair of bodies `bi` and `bj`: `force` on `j`, its torques
     /// `(ti, tj)` about the centres of mass of `i` and `j` (`(point − x) × force` each), slip
     /// energy `friction`.
@@ -144,6 +153,13 @@ pub(crate) trait BodyLoads {
         weight: Vec3,
         summed: (Vec3, Vec3),
     ) -> BodyLoad;
+
+    /// Where the pair sums are already in the bodies' force and torque arrays and in slip
+    /// sums ([`Scattered`]): a chunk can add its few wall contacts apart, then read the sums
+    /// as they stand.
+    fn scattered(&self) -> Option<&Scattered<'_>> {
+        None
+    }
 }
 
 impl BodyLoads for LoadSources<'_> {
@@ -167,7 +183,60 @@ pub(crate) struct Scattered<'a> {
     pub walls: LoadSources<'a>,
 }
 
+impl Scattered<'_> {
+    /// Add their wall contacts to the sums of the bodies `base..` of one chunk (centres of mass
+    /// `x`, force and torque sums `force` and `torque`, as long as `x`): [`finish_load`]'s
+    /// operations on each body that has any, so the sums are [`BodyLoads::load`]'s. Why apart:
+    /// few bodies touch a wall (1 895 of 100 000 on the bench bed), and a chunk without any is
+    /// told by one comparison instead of a look at each body's list.
+    ///
+    /// # Safety
+    /// The bodies' sums are this thread's alone meanwhile (a sweep's plan).
+    #[inline(always)]
+    pub(crate) unsafe fn add_walls(
+        &self,
+        base: usize,
+        x: &[Vec3],
+        force: &mut [Vec3],
+        torque: &mut [Vec3],
+    ) {
+        let n = x.len();
+        assert!(
+            base + n <= self.targets.len && force.len() == n && torque.len() == n,
+            "wall sums beyond the chunk"
+        );
+        let starts = &self.walls.wall_start[base..=base + n];
+        if starts[0] == starts[n] {
+            return;
+        }
+        for i in 0..n {
+            if starts[i] == starts[i + 1] {
+                continue;
+            }
+            let k = base + i;
+            // SAFETY: k < len (asserted); the sums are this thread's, as the caller guarantees.
+            let slip = unsafe { self.targets.slip(k) };
+            let l = BodyLoad {
+                force: force[i],
+                torque: torque[i],
+                dashpot: (Vec3::zeros(), Vec3::zeros()),
+                slip,
+            };
+            let l = finish_load::<false>(l, &self.walls, k, x[i]);
+            force[i] = l.force;
+            torque[i] = l.torque;
+            // SAFETY: as above.
+            unsafe { self.targets.set_slip(k, l.slip) };
+        }
+    }
+}
+
 impl BodyLoads for Scattered<'_> {
+    #[inline(always)]
+    fn scattered(&self) -> Option<&Scattered<'_>> {
+        Some(self)
+    }
+
     #[inline(always)]
     fn load<const EXTRAS: bool>(
         &self,
