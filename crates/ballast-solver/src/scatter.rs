@@ -185,8 +185,8 @@ pub(crate) struct Scattered<'a> {
 
 impl Scattered<'_> {
     /// Add their wall contacts to the sums of the bodies `base..` of one chunk (centres of mass
-    /// `x`, force and torque sums `force` and `torque`, as long as `x`): [`finish_load`]'s
-    /// operations on each body that has any, so the sums are [`BodyLoads::load`]'s. Why apart:
+    /// `x`, force and torque sums `force` and `torque`, as long as `x`): [`BodyLoads::load`]
+    /// of each body that has any, so the sums are those the body pass would take. Why apart:
     /// few bodies touch a wall (1 895 of 100 000 on the bench bed), and a chunk without any is
     /// told by one comparison instead of a look at each body's list.
     ///
@@ -214,18 +214,11 @@ impl Scattered<'_> {
                 continue;
             }
             let k = base + i;
-            // SAFETY: k < len (asserted); the sums are this thread's, as the caller guarantees.
-            let slip = unsafe { self.targets.slip(k) };
-            let l = BodyLoad {
-                force: force[i],
-                torque: torque[i],
-                dashpot: (Vec3::zeros(), Vec3::zeros()),
-                slip,
-            };
-            let l = finish_load::<false>(l, &self.walls, k, x[i]);
+            // The weight is already in the force sum (`start`).
+            let l = self.load::<false>(k, x[i], Vec3::zeros(), (force[i], torque[i]));
             force[i] = l.force;
             torque[i] = l.torque;
-            // SAFETY: as above.
+            // SAFETY: k < len (asserted); the sums are this thread's, as the caller guarantees.
             unsafe { self.targets.set_slip(k, l.slip) };
         }
     }
