@@ -491,9 +491,7 @@ fn measure(bed: &Bed, args: &BenchArgs, threads: usize) -> Result<Measure, Strin
         let swept = w.sweeps();
         let r0 = w.rebuilds();
         let t0 = Instant::now();
-        for _ in 0..args.steps {
-            w.step().map_err(|e| e.to_string())?;
-        }
+        w.run_steps(args.steps).map_err(|e| e.to_string())?;
         let seconds = t0.elapsed().as_secs_f64();
         Ok(Measure {
             threads,

@@ -192,6 +192,9 @@ pub fn resume_from(ckpt: SimulateCheckpoint, opt: &OutputOptions) -> Result<(), 
     drive(world, ckpt.steps_total, ckpt.output_every, opt, out)
 }
 
+/// The most steps run between two looks at Ctrl-C.
+const MAX_RUN: u64 = 1000;
+
 fn drive(
     mut world: World,
     steps: u64,
@@ -215,7 +218,20 @@ fn drive(
             );
             break Ok(());
         }
-        if let Err(e) = world.step() {
+        // Up to the next output, checkpoint or end (and at most `MAX_RUN` steps, so that
+        // Ctrl-C is heard): the steps between keep no contact records (`World::run_steps`).
+        let next = |n: u64| (world.step / n + 1) * n;
+        let checkpoint = opt.recording.checkpoint_every.filter(|&n| n > 0);
+        let to = [
+            next(every.max(1)),
+            checkpoint.map_or(steps, next),
+            steps,
+            world.step + MAX_RUN,
+        ]
+        .into_iter()
+        .min()
+        .unwrap_or(steps);
+        if let Err(e) = world.run_steps(to - world.step) {
             let _ = out.write(&world);
             break Err(format!(
                 "{e}\noutputs up to the failure are in {}",

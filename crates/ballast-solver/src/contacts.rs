@@ -314,6 +314,14 @@ impl ContactSet {
         }
     }
 
+    /// No sphere pair has a result record any more (a run that stopped after a step that left
+    /// some out, [`crate::World::run_steps`]); histories stay.
+    pub fn forget_results(&mut self) {
+        for f in &mut self.flags {
+            *f &= !TOUCHING;
+        }
+    }
+
     /// Make `out`, `extra` and `flags` match `pairs` (after a restore that did not set them):
     /// no results, live where a history is carried.
     pub fn ensure_live(&mut self) {

@@ -1,7 +1,8 @@
 //! # ballast-solver
 //!
 //! The DEM kernel. A [`World`] owns every body, sphere, wall and contact, addressed by index;
-//! [`World::step`] advances it by one explicit central-difference (leapfrog) step.
+//! [`World::step`] advances it by one explicit central-difference (leapfrog) step, and
+//! [`World::run_steps`] by many, with the same bits, keeping the contact records of the last.
 //!
 //! - [`WorldBuilder`]: materials, bodies ([`BodyDef`]: spheres or clumps from a
 //!   [`ballast_core::ClumpTemplate`]), walls ([`WallDef`]), gravity, damping, time step.
@@ -33,6 +34,7 @@
 //! state broken by hand between steps stops the step with a panic.
 
 mod accumulate;
+mod batch;
 mod bodies;
 mod bonds;
 mod checkpoint;

@@ -114,13 +114,15 @@ pub(crate) fn linear_chunk_in_lanes(
         base,
         dt,
         targets: ScatterTargets::NONE,
+        keep_results: true,
     };
     // SAFETY: nothing is added to sums.
     unsafe { dispatch::<false>(job) }
 }
 
 /// [`linear_chunk_in_lanes`], each touching pair's result also added to its bodies' sums in
-/// `targets` (`scatter.rs`: a sweep's).
+/// `targets` (`scatter.rs`: a sweep's); without `keep_results`, its result record written only
+/// where a body of the pair gathers (a head's), the one reader within the step.
 ///
 /// # Safety
 /// The sums of the bodies this chunk adds to are this thread's alone meanwhile (a sweep's
@@ -131,6 +133,7 @@ pub(crate) unsafe fn linear_chunk_scattering(
     base: usize,
     dt: f64,
     targets: ScatterTargets,
+    keep_results: bool,
 ) -> ChunkStats {
     assert_eq!(targets.len(), w.kin.len(), "pair sums of other bodies");
     let job = Job {
@@ -139,6 +142,7 @@ pub(crate) unsafe fn linear_chunk_scattering(
         base,
         dt,
         targets,
+        keep_results,
     };
     // SAFETY: the targets hold every body `w` reads; the rest as the caller guarantees.
     unsafe { dispatch::<true>(job) }
@@ -152,6 +156,8 @@ struct Job<'a, 'b> {
     base: usize,
     dt: f64,
     targets: ScatterTargets,
+    /// With `SCATTER`: write every touching pair's result record.
+    keep_results: bool,
 }
 
 /// [`chunk`], compiled for AVX where the processor has it.
@@ -191,6 +197,7 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
         base,
         dt,
         targets,
+        keep_results,
     } = job;
     let ChunkSlots {
         pairs,
@@ -272,7 +279,10 @@ unsafe fn chunk<const SCATTER: bool>(job: Job) -> ChunkStats {
                 depth: depth[l],
             };
             if SCATTER {
-                stream(&mut out[k], result);
+                // SAFETY: the bodies are below `w.kin.len()` (`gather`), the targets' length.
+                if keep_results || unsafe { !targets.both_add(bodies[l]) } {
+                    stream(&mut out[k], result);
+                }
             } else {
                 out[k] = result;
             }
@@ -508,6 +518,7 @@ mod tests {
                     base: c * CHUNK,
                     dt,
                     targets: ScatterTargets::NONE,
+                    keep_results: true,
                 };
                 match path {
                     // SAFETY: nothing is added to sums.

@@ -109,6 +109,15 @@ impl ScatterTargets {
         *self.slip.add(k) = slip;
     }
 
+    /// Whether the pairs add to the sums of both `bi` and `bj` (neither gathers).
+    ///
+    /// # Safety
+    /// `bi, bj < self.len()`.
+    #[inline(always)]
+    pub(crate) unsafe fn both_add(&self, (bi, bj): (usize, usize)) -> bool {
+        *self.adds.add(bi) & *self.adds.add(bj)
+    }
+
     /// Add the result of a touching pair of bodies `bi` and `bj`: `force` on `j`, its torques
     /// `(ti, tj)` about the centres of mass of `i` and `j` (`(point − x) × force` each), slip
     /// energy `friction`.

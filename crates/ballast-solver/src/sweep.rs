@@ -143,6 +143,8 @@ struct Sweep<'a> {
     targets: ScatterTargets,
     n_bodies: usize,
     dt: f64,
+    /// Write the result record of every touching pair, not only of those the heads gather.
+    keep_results: bool,
     /// The first chunk of each block, and the end of the last.
     bounds: &'a [usize],
 }
@@ -259,7 +261,14 @@ impl Sweep<'_> {
                 // SAFETY: the pairs add only to this block's bodies past its head (`adds`),
                 // which no other thread reads or writes during the blocks: see above.
                 stats = stats.then(unsafe {
-                    linear_chunk_scattering(&self.inputs, chunk_slots, lo, self.dt, self.targets)
+                    linear_chunk_scattering(
+                        &self.inputs,
+                        chunk_slots,
+                        lo,
+                        self.dt,
+                        self.targets,
+                        self.keep_results,
+                    )
                 });
                 lo = hi;
             }
@@ -405,8 +414,10 @@ impl World {
             targets,
             n_bodies,
             dt,
+            keep_results: !scratch.skip_pair_results,
             bounds: &scratch.sweep_bounds,
         };
+        scratch.pair_results_stale = scratch.skip_pair_results;
         assert!(
             sweep.inputs.in_lanes(),
             "a sweep needs the two-lane pair loop"
@@ -522,71 +533,9 @@ fn balance(
 
 #[cfg(test)]
 mod tests {
-    use ballast_contact::WallGeometry;
-    use ballast_core::{Quat, Rng, Vec3};
-
     use super::balance;
-    use crate::test_scenes::{jitter, sphere_pair, undamped};
-    use crate::{BodyDef, WallDef, World, WorldBuilder};
-
-    /// About 4 000 spheres of radii 1.5–6 mm (and a clump in every 25 bodies of the lower half,
-    /// so that chunks of free spheres alone and chunks with clumps both occur) on a jittered
-    /// lattice closer than their diameters, moving at random, under gravity in a box of planes
-    /// with a lid moving down; every pair of the linear law without dashpots.
-    fn scene(local_damping: f64) -> WorldBuilder {
-        let mut rng = Rng::new(5);
-        let mut b = WorldBuilder::default();
-        let rock = b.material(undamped("rock", 2e6, 1e6, 0.5));
-        let steel = b.material(undamped("steel", 4e6, 2e6, 0.3));
-        let template = sphere_pair(2e-3, 3e-3);
-        let (nx, ny, nz) = (16, 16, 16);
-        let pitch = 9e-3;
-        for k in 0..nx * ny * nz {
-            let c = Vec3::new(
-                (k % nx) as f64 + 0.5,
-                ((k / nx) % ny) as f64 + 0.5,
-                (k / (nx * ny)) as f64 + 0.5,
-            ) * pitch
-                + jitter(&mut rng, 5e-4);
-            let mut def = if k % 25 == 7 && k < nx * ny * nz / 2 {
-                let q = Quat::from_euler_angles(rng.range(0.0, 3.0), rng.range(0.0, 3.0), 0.0);
-                BodyDef::clump(template.clone(), rock, c, q)
-            } else {
-                // A few big ones among many small: pairs reach far in the body order.
-                let r = if k % 9 == 0 {
-                    6e-3
-                } else {
-                    rng.range(1.5e-3, 4.8e-3)
-                };
-                BodyDef::sphere(r, rock, c)
-            };
-            def.velocity_m_s = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.3;
-            def.angular_velocity_rad_s = Vec3::new(rng.normal(), rng.normal(), rng.normal()) * 20.0;
-            b.bodies.push(def);
-        }
-        // The floor, the four sides, and a lid coming down.
-        let l = 16.0 * pitch;
-        let faces = [
-            (Vec3::zeros(), Vec3::z(), 0.0),
-            (Vec3::zeros(), Vec3::x(), 0.0),
-            (Vec3::zeros(), Vec3::y(), 0.0),
-            (Vec3::repeat(l), -Vec3::x(), 0.0),
-            (Vec3::repeat(l), -Vec3::y(), 0.0),
-            (Vec3::repeat(l), -Vec3::z(), -0.3),
-        ];
-        b.walls = faces
-            .into_iter()
-            .map(|(point, normal, speed)| WallDef {
-                geometry: WallGeometry::Plane { point, normal },
-                material: steel,
-                velocity_m_s: Vec3::new(0.0, 0.0, speed),
-            })
-            .collect();
-        b.gravity_m_s2 = Vec3::new(0.0, 0.0, -9.81);
-        b.local_damping = local_damping;
-        b.max_overlap_fraction = 1.0;
-        b
-    }
+    use crate::test_scenes::swept_box as scene;
+    use crate::{World, WorldBuilder};
 
     /// Every bit a step leaves: the bodies' state and loads, the walls' forces, the ledger.
     fn bits(w: &World) -> Vec<u64> {

@@ -242,6 +242,11 @@ pub(crate) struct Scratch {
     pub sweep_slip: Vec<f64>,
     /// Per body, whether a sweep's pairs add to its sum (else it gathers: a head's).
     pub sweep_adds: Vec<bool>,
+    /// The next step may leave out the result records of the pairs that only add to their
+    /// bodies' sums ([`World::run_steps`]: a step that is not its last).
+    pub skip_pair_results: bool,
+    /// The last pair evaluation left some result records out (`skip_pair_results`).
+    pub pair_results_stale: bool,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -344,6 +349,7 @@ impl World {
             self.time_s += self.dt_s;
             return Ok(());
         }
+        self.scratch.pair_results_stale = false;
         self.compute_contact_forces(outer)?;
         self.sum_wall_forces();
         if self.bonds.is_empty() {
