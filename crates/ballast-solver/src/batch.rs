@@ -1,11 +1,14 @@
-//! Runs of many steps ([`World::run_steps`]) that keep the pair result records of their last
-//! step only.
+//! Runs of many steps ([`World::run_steps`]), which spare two streams of each step but the
+//! last, with the bits of single steps.
 //!
-//! Why: in a sweep each touching pair adds its result to its bodies' sums as it comes
-//! (`scatter.rs`); its record in `contacts.out` (64 bytes, streamed past the caches) is read
-//! within the step only where a body of the pair gathers (a head's), and otherwise only after
-//! the step, by whoever asks for contact forces. Inside a run nobody asks between its steps,
-//! so those records are a stream of the step with no reader.
+//! - The pair result records. In a sweep each touching pair adds its result to its bodies'
+//!   sums as it comes (`scatter.rs`); its record in `contacts.out` (64 bytes, streamed past
+//!   the caches) is read within the step only where a body of the pair gathers (a head's),
+//!   and otherwise only after the step, by whoever asks for contact forces. Inside a run
+//!   nobody asks between its steps.
+//! - The pass over every sphere centre at the start of a step. The sweep writes and judges the
+//!   centres of each chunk right after moving its bodies (`centres.rs`); inside a run nothing
+//!   moves a body between two steps, so the next step starts from them.
 
 use crate::{SolverError, World};
 
@@ -13,7 +16,8 @@ impl World {
     /// Advance `n` steps: the bits of `n` calls of [`World::step`], but only the last step
     /// writes every touching pair's result record (the contact forces that [`World::energy`],
     /// [`World::snapshot_contacts`] and checkpoints read), as PFC3D's `cycle N` or LAMMPS'
-    /// `run N` report the state at the end.
+    /// `run N` report the state at the end. Nothing can change the world between the steps of
+    /// a run, which is what lets a step start from the sphere centres the last one wrote.
     ///
     /// On an error the state is the one [`World::step`] leaves, except that when the failing
     /// step or the one before it left records out, no sphere pair keeps a record: the contact
@@ -21,9 +25,12 @@ impl World {
     pub fn run_steps(&mut self, n: u64) -> Result<(), SolverError> {
         for k in 0..n {
             self.scratch.skip_pair_results = k + 1 < n;
+            self.scratch.write_centres = k + 1 < n;
             let r = self.step();
             self.scratch.skip_pair_results = false;
+            self.scratch.write_centres = false;
             if r.is_err() {
+                self.scratch.centres_written = None;
                 if self.scratch.pair_results_stale {
                     self.contacts.forget_results();
                     self.scratch.pair_results_stale = false;
@@ -67,8 +74,10 @@ mod tests {
     }
 
     /// Runs of steps give the bits and the contact records of single steps, with one block
-    /// and with heads (2 and 3 threads), across neighbour-list rebuilds. A run that left out
-    /// a record a head gathers, or kept none at its end, would differ.
+    /// and with heads (2 and 3 threads), across neighbour-list rebuilds, with clumps among the
+    /// spheres. A run that left out a record a head gathers, kept none at its end, placed a
+    /// sphere centre wrongly or missed one (a head's), or judged the list wrongly, would
+    /// differ.
     #[test]
     fn runs_give_the_bits_and_records_of_single_steps() {
         for damping in [0.0, 0.3] {

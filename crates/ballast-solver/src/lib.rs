@@ -37,6 +37,7 @@ mod accumulate;
 mod batch;
 mod bodies;
 mod bonds;
+mod centres;
 mod checkpoint;
 mod contacts;
 mod damping_reference;

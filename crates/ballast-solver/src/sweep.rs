@@ -30,6 +30,7 @@ use rayon::prelude::*;
 use crate::accumulate::{
     pair_inputs, wall_pairs, BodyKinematics, ChunkStats, LoadSources, PairInputs, Span, CHUNK,
 };
+use crate::centres::CentreWriter;
 use crate::contacts::{PairForce, SweepPlan};
 use crate::integrate::{advance_chunk, BodyChunk, ChunkState, PassInputs};
 use crate::pair_lanes::{linear_chunk_scattering, ChunkSlots};
@@ -145,6 +146,8 @@ struct Sweep<'a> {
     dt: f64,
     /// Write the result record of every touching pair, not only of those the heads gather.
     keep_results: bool,
+    /// Where the moved bodies' sphere centres go for the next step, if it is a run's.
+    centres: Option<&'a CentreWriter<'a>>,
     /// The first chunk of each block, and the end of the last.
     bounds: &'a [usize],
 }
@@ -154,6 +157,20 @@ impl Sweep<'_> {
     fn bodies_of(&self, c: usize) -> std::ops::Range<usize> {
         let len = self.plan.chunk_len;
         c * len..((c + 1) * len).min(self.n_bodies)
+    }
+
+    /// Write and judge the sphere centres of bodies `range`, just moved, for the next step.
+    ///
+    /// # Safety
+    /// The bodies are this thread's alone now, and their spheres.
+    unsafe fn place_centres(&self, range: std::ops::Range<usize>) {
+        if let Some(writer) = self.centres {
+            // SAFETY: as the caller guarantees.
+            unsafe {
+                let state = self.bodies.chunk(range.clone());
+                writer.place(range.start, state.x, state.q);
+            }
+        }
     }
 
     /// Whether chunk `c` of a block that starts at chunk `block_start` is in its head: a
@@ -281,9 +298,11 @@ impl Sweep<'_> {
                 let range = self.bodies_of(c);
                 let base = range.start;
                 // SAFETY: the chunk is this block's, past its head: see above.
-                let state = unsafe { self.bodies.chunk(range) };
+                let state = unsafe { self.bodies.chunk(range.clone()) };
                 sums[c - chunks.start] =
                     advance_chunk::<true, false>(&self.pass, &src, base, state);
+                // SAFETY: as above.
+                unsafe { self.place_centres(range) };
             }
         }
         stats
@@ -332,6 +351,7 @@ impl World {
         let n_bodies = self.bodies.len();
         let n_chunks = plan.first_pair.len() - 1;
         let bodies = SharedBodies::of(&mut self.bodies);
+        let centre_ptr = self.spheres.pos.as_mut_ptr();
         let inputs = pair_inputs!(self).with_kinematics(bodies.kinematics());
         let c = &mut self.contacts;
         let walls = Span {
@@ -346,6 +366,22 @@ impl World {
             &mut self.scratch.wall_chunk_stats,
         );
         let b = &self.bodies;
+        let s = &self.spheres;
+        let reference = self
+            .broad
+            .reference()
+            .filter(|r| self.scratch.write_centres && r.centers.len() == s.pos.len());
+        // SAFETY: `centre_ptr` holds the sphere centres, which the sweep writes only through
+        // the writer, a moved chunk's bodies' at a time (`Sweep::place_centres`), as it moves
+        // their bodies: no pair still to come reads them.
+        let centres = reference.map(|r| unsafe {
+            CentreWriter::new(
+                centre_ptr,
+                (&s.offset, &s.radius, &s.body),
+                (&b.spheres, &b.isotropic),
+                r,
+            )
+        });
         let c = &mut self.contacts;
         let scratch = &mut self.scratch;
         let sums = &mut scratch.body_chunks;
@@ -415,6 +451,7 @@ impl World {
             n_bodies,
             dt,
             keep_results: !scratch.skip_pair_results,
+            centres: centres.as_ref(),
             bounds: &scratch.sweep_bounds,
         };
         scratch.pair_results_stale = scratch.skip_pair_results;
@@ -458,12 +495,15 @@ impl World {
                 let range = sweep.bodies_of(*chunk);
                 let base = range.start;
                 // SAFETY: every block is done; each head chunk is written by one item alone.
-                let state = unsafe { sweep.bodies.chunk(range) };
+                let state = unsafe { sweep.bodies.chunk(range.clone()) };
                 *sums = advance_chunk::<true, false>(&sweep.pass, &all, base, state);
+                // SAFETY: as above.
+                unsafe { sweep.place_centres(range) };
             });
         for &(chunk, sums) in heads.iter() {
             scratch.body_chunks[chunk] = sums;
         }
+        let centres_stale = centres.map(|w| w.stale());
         self.contacts.sweep = Some(plan);
         // After the sweep, before the body pass's sums are booked: the ledger's order of the
         // two passes.
@@ -474,7 +514,9 @@ impl World {
             worst = (wall_worst.0, wall_worst.1, true);
         }
         self.check_overlap(worst)?;
-        self.finish_body_pass(true)
+        self.finish_body_pass(true)?;
+        self.scratch.centres_written = centres_stale;
+        Ok(())
     }
 }
 

@@ -247,6 +247,12 @@ pub(crate) struct Scratch {
     pub skip_pair_results: bool,
     /// The last pair evaluation left some result records out (`skip_pair_results`).
     pub pair_results_stale: bool,
+    /// The next step's sweep writes the moved bodies' sphere centres for the step after
+    /// ([`World::run_steps`]: a step that is not its last).
+    pub write_centres: bool,
+    /// The last step's sweep wrote every sphere centre, and judged them for the neighbour
+    /// list (`true`: stale): the next step starts from them (`centres.rs`).
+    pub centres_written: Option<bool>,
 }
 
 /// The DEM world. Fields are public for research code that inspects state; change them only
@@ -340,7 +346,10 @@ impl World {
         // In a plain step every centre is rewritten, and judged for the neighbour list as it is
         // written (between outer steps of a split world the broad phase judges them itself).
         let judged = moving == self.spheres.len();
-        let stale = self.update_sphere_positions_of(moving, judged);
+        let stale = match self.scratch.centres_written.take() {
+            Some(stale) if judged => stale,
+            _ => self.update_sphere_positions_of(moving, judged),
+        };
         self.update_contact_lists_judged(false, judged.then_some(stale));
         if self.sweep && self.can_sweep() {
             self.sweep_step()?;
