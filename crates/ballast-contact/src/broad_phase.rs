@@ -25,7 +25,7 @@ pub const DEFAULT_LEVEL_RATIO: f64 = 2.0;
 
 /// What the list was built against: the centres, radii and groups of the last build, and half
 /// the skin. A caller that moves the spheres can test them as it writes them
-/// ([`sphere_moved_too_far`], a chunk at a time with [`Reference::part`]) and pass the
+/// ([`Reference::moved_too_far`], a chunk at a time with [`Reference::part`]) and pass the
 /// verdict to [`BroadPhase::update_judged`], instead of the broad phase reading every centre
 /// again.
 #[derive(Debug, Clone, Copy)]
@@ -41,6 +41,48 @@ pub struct Reference<'a> {
 }
 
 impl Reference<'_> {
+    /// Whether one of the spheres now at `centers`, `radii` and `group` (as many as the
+    /// reference holds) asks for a rebuild: [`sphere_moved_too_far`] of one of them, exactly.
+    /// Why not that test sphere by sphere: in the usual case, where no sphere grew, it is the
+    /// largest drift against half the skin, a loop without a branch per sphere.
+    #[inline]
+    pub fn moved_too_far(&self, centers: &[[f64; 3]], radii: &[f64], group: &[u32]) -> bool {
+        let n = centers.len();
+        assert!(
+            radii.len() == n
+                && group.len() == n
+                && self.centers.len() == n
+                && self.radii.len() == n
+                && self.group.len() == n,
+            "spheres and reference of different lengths"
+        );
+        let (mut largest, mut odd, mut grew) = (0.0f64, false, false);
+        for k in 0..n {
+            let (c, c0) = (centers[k], self.centers[k]);
+            // `sphere_moved_too_far`'s operations.
+            let d = [c[0] - c0[0], c[1] - c0[1], c[2] - c0[2]];
+            let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let grow = radii[k] - self.radii[k];
+            largest = if d2 > largest { d2 } else { largest };
+            odd |= d2.is_nan() | grow.is_nan() | (group[k] != self.group[k]);
+            grew |= grow > 0.0;
+        }
+        let half = self.half_skin_m;
+        if odd {
+            true
+        } else if grew {
+            (0..n).any(|k| {
+                sphere_moved_too_far(
+                    (centers[k], radii[k], group[k]),
+                    (self.centers[k], self.radii[k], self.group[k]),
+                    half,
+                )
+            })
+        } else {
+            largest > half * half
+        }
+    }
+
     /// The reference of spheres `range` alone (its indices start at 0).
     pub fn part(&self, range: std::ops::Range<usize>) -> Self {
         Self {
@@ -204,21 +246,9 @@ impl BroadPhase {
         centers.par_chunks(CHUNK).enumerate().any(|(chunk, c)| {
             let base = chunk * CHUNK;
             let range = base..base + c.len();
-            let then = reference.part(range.clone());
-            let mut stale = false;
-            for (k, ((&x, &r), &g)) in c
-                .iter()
-                .zip(&radii[range.clone()])
-                .zip(&group[range])
-                .enumerate()
-            {
-                stale |= sphere_moved_too_far(
-                    (x, r, g),
-                    (then.centers[k], then.radii[k], then.group[k]),
-                    then.half_skin_m,
-                );
-            }
-            stale
+            reference
+                .part(range.clone())
+                .moved_too_far(c, &radii[range.clone()], &group[range])
         })
     }
 

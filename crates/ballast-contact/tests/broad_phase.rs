@@ -355,4 +355,51 @@ proptest! {
         });
         prop_assert_eq!(rebuilt, expected);
     }
+
+    /// The test of a whole reference part gives the verdict of the test of each sphere, for
+    /// any drift, growth or shrinking, change of group and NaN, in any of its branches (no
+    /// growth, some growth, something odd).
+    #[test]
+    fn a_part_is_judged_as_its_spheres(
+        spheres in prop::collection::vec(
+            (
+                (-0.05f64..0.05, -0.05f64..0.05, -0.05f64..0.05),
+                0.0005f64..0.02,
+                (-6e-4f64..6e-4, -6e-4f64..6e-4, -6e-4f64..6e-4),
+                prop_oneof![Just(0.0), -1e-4f64..0.0, -1e-4f64..3e-4],
+                prop_oneof![8 => Just(0u32), 1 => 1u32..3],
+                prop_oneof![20 => Just(false), 1 => Just(true)],
+            ),
+            1..60,
+        ),
+        skin in 1e-4f64..0.002,
+        range in (0usize..60, 0usize..60),
+    ) {
+        let mut bp = BroadPhase::new(skin);
+        let c0: Vec<[f64; 3]> = spheres.iter().map(|s| [s.0 .0, s.0 .1, s.0 .2]).collect();
+        let r0: Vec<f64> = spheres.iter().map(|s| s.1).collect();
+        let g0: Vec<u32> = (0..spheres.len() as u32).collect();
+        bp.update(&c0, &r0, &g0, true);
+        let reference = bp.reference().expect("built");
+        let c: Vec<[f64; 3]> = spheres
+            .iter()
+            .map(|s| {
+                let x = [s.0 .0 + s.2 .0, s.0 .1 + s.2 .1, s.0 .2 + s.2 .2];
+                if s.5 { [f64::NAN, x[1], x[2]] } else { x }
+            })
+            .collect();
+        let r: Vec<f64> = spheres.iter().map(|s| s.1 + s.3).collect();
+        let g: Vec<u32> = spheres.iter().enumerate().map(|(k, s)| k as u32 + s.4).collect();
+        let n = spheres.len();
+        let (a, b) = (range.0 % (n + 1), range.1 % (n + 1));
+        let part = a.min(b)..a.max(b);
+        let then = reference.part(part.clone());
+        let each = part.clone().any(|k| {
+            sphere_moved_too_far((c[k], r[k], g[k]), (c0[k], r0[k], g0[k]), reference.half_skin_m)
+        });
+        prop_assert_eq!(
+            then.moved_too_far(&c[part.clone()], &r[part.clone()], &g[part]),
+            each
+        );
+    }
 }

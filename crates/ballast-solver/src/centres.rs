@@ -11,7 +11,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use ballast_contact::broad_phase::{sphere_moved_too_far, Reference};
+use ballast_contact::broad_phase::Reference;
 use ballast_core::{Quat, Vec3};
 
 /// Writes the sphere centres of the bodies a sweep moves, and judges them.
@@ -112,17 +112,7 @@ impl<'a> CentreWriter<'a> {
             }
         }
         let then = self.reference.part(range.clone());
-        let mut stale = false;
-        for ((((&c, &r), &g), &c0), (&r0, &g0)) in out
-            .iter()
-            .zip(&self.radius[range.clone()])
-            .zip(&self.body[range])
-            .zip(then.centers)
-            .zip(then.radii.iter().zip(then.group))
-        {
-            stale |= sphere_moved_too_far((c, r, g), (c0, r0, g0), then.half_skin_m);
-        }
-        if stale {
+        if then.moved_too_far(out, &self.radius[range.clone()], &self.body[range]) {
             self.stale.store(true, Ordering::Relaxed);
         }
     }

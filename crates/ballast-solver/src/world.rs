@@ -1,6 +1,5 @@
 //! The world: bodies, spheres, walls and contacts, and the time step that advances them.
 
-use ballast_contact::broad_phase::sphere_moved_too_far;
 use ballast_contact::broad_phase::BroadPhase;
 use ballast_contact::{Law, PairParameters};
 use ballast_core::{Material, Vec3};
@@ -506,18 +505,9 @@ impl World {
                 let Some(reference) = &reference else {
                     return false;
                 };
-                let then = reference.part(range.clone());
-                let mut stale = false;
-                for ((((&c, &body), &r), &c0), (&r0, &g0)) in pos
-                    .iter()
-                    .zip(body)
-                    .zip(&radius[range])
-                    .zip(then.centers)
-                    .zip(then.radii.iter().zip(then.group))
-                {
-                    stale |= sphere_moved_too_far((c, r, body), (c0, r0, g0), then.half_skin_m);
-                }
-                stale
+                reference
+                    .part(range.clone())
+                    .moved_too_far(pos, &radius[range], body)
             })
             // every chunk runs (its centres must be written): no short-circuit
             .reduce(|| false, |a, b| a | b)
