@@ -551,12 +551,13 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
                 for i in 0..n {
                     // SAFETY: as above; `add_walls` checked `base + n` against the sums.
                     sums.slip += unsafe { sc.targets.slip(base + i) };
-                    probe += step(
-                        i,
-                        (&mut x[i], &mut v[i], &mut w[i]),
-                        (&force[i], &torque[i]),
-                    );
                 }
+                probe = crate::plain_lanes::move_free_spheres(
+                    dt,
+                    (mass, inertia),
+                    (x, v, w),
+                    (force, torque),
+                );
             }
             None => {
                 for i in 0..n {

@@ -46,6 +46,7 @@ mod error;
 mod integrate;
 pub mod multirate;
 mod pair_lanes;
+mod plain_lanes;
 mod scatter;
 pub mod scene;
 mod snapshot;
