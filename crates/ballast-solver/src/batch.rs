@@ -24,11 +24,9 @@ impl World {
     /// forces read then are the wall contacts' alone (the shear histories stay).
     pub fn run_steps(&mut self, n: u64) -> Result<(), SolverError> {
         for k in 0..n {
-            self.scratch.skip_pair_results = k + 1 < n;
-            self.scratch.write_centres = k + 1 < n;
+            self.scratch.more_steps_follow = k + 1 < n;
             let r = self.step();
-            self.scratch.skip_pair_results = false;
-            self.scratch.write_centres = false;
+            self.scratch.more_steps_follow = false;
             if r.is_err() {
                 self.scratch.centres_written = None;
                 if self.scratch.pair_results_stale {

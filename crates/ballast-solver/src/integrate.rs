@@ -8,7 +8,6 @@
 //! with v the current (half-step) velocity component, taken relative to the world's
 //! [`crate::DampingReference`] where it has one.
 
-use ballast_contact::lanes::F2;
 use ballast_core::{Quat, Vec3};
 use rayon::prelude::*;
 
@@ -469,15 +468,6 @@ pub(crate) struct PassInputs<'a> {
     pub plain_chunks: bool,
 }
 
-/// `(dt / a, dt / b)` in one division of the two lanes: the quotients are those of two
-/// divisions, rounded alike, in half the divider's time (which held a fifth of a plain chunk's
-/// samples).
-#[inline(always)]
-fn dt_over(dt: f64, a: f64, b: f64) -> (f64, f64) {
-    let [qa, qb] = (F2::splat(dt) / F2::new(a, b)).lanes();
-    (qa, qb)
-}
-
 impl PassInputs<'_> {
     /// Whether the chunk of bodies `base..` (their `iso` and `fixed` flags) holds free spheres
     /// alone, moved by a motion without local damping or turns of spheres: `advance` then
@@ -532,17 +522,9 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
     if !DASHPOTS && pass.plain(base, iso, fixed) {
         let dt = pass.motion.dt;
         let mut sums = BodyChunk::default();
-        let mut probe = Vec3::zeros();
+        // The loads first (each reads its own body's centre before it moves), then the moves:
         // `advance`'s operations for a free sphere without local damping, in its order (its
         // dissipation, +0 each, leaves the chunk's sum at +0).
-        let step = |i: usize, s: (&mut Vec3, &mut Vec3, &mut Vec3), (f, t): (&Vec3, &Vec3)| {
-            let (x, v, w) = s;
-            let (dt_over_m, dt_over_i) = dt_over(dt, mass[i], inertia[i].x);
-            *v += f * dt_over_m;
-            *x += *v * dt;
-            *w += t * dt_over_i;
-            *x + *v + *w
-        };
         match src.scattered().filter(|_| SUM_LOADS) {
             Some(sc) => {
                 // SAFETY: a `Scattered` source is a sweep's, whose plan gives these bodies'
@@ -552,30 +534,19 @@ pub(crate) fn advance_chunk<const SUM_LOADS: bool, const DASHPOTS: bool>(
                     // SAFETY: as above; `add_walls` checked `base + n` against the sums.
                     sums.slip += unsafe { sc.targets.slip(base + i) };
                 }
-                probe = crate::plain_lanes::move_free_spheres(
-                    dt,
-                    (mass, inertia),
-                    (x, v, w),
-                    (force, torque),
-                );
             }
-            None => {
+            None if SUM_LOADS => {
                 for i in 0..n {
-                    if SUM_LOADS {
-                        let l =
-                            src.load::<false>(base + i, x[i], g * mass[i], (force[i], torque[i]));
-                        force[i] = l.force;
-                        torque[i] = l.torque;
-                        sums.slip += l.slip;
-                    }
-                    probe += step(
-                        i,
-                        (&mut x[i], &mut v[i], &mut w[i]),
-                        (&force[i], &torque[i]),
-                    );
+                    let l = src.load::<false>(base + i, x[i], g * mass[i], (force[i], torque[i]));
+                    force[i] = l.force;
+                    torque[i] = l.torque;
+                    sums.slip += l.slip;
                 }
             }
+            None => {}
         }
+        let probe =
+            crate::plain_lanes::move_free_spheres(dt, (mass, inertia), (x, v, w), (force, torque));
         return look_for_bad(pass, base, sums, probe, fixed, x, v, w);
     }
     // Kept local and stored once: neighbouring chunks' sums share cache lines.

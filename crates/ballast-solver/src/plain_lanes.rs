@@ -3,8 +3,9 @@
 //!
 //! Why: moved one at a time, each vector operation of a body was three scalar instructions
 //! (some 40 of the 80 a body took in a sweep); in lanes each serves two components. Each lane
-//! does the scalar operations of `integrate::advance_chunk`'s plain step on its component, so
-//! the bits are the same (test below).
+//! does, on its component, the scalar operations of `integrate::advance` for a free sphere
+//! without local damping, so the bits are the same (tests below, and the sweep's test against
+//! the general body update).
 
 use ballast_contact::lanes::F2;
 use ballast_core::Vec3;
@@ -35,7 +36,7 @@ fn per_component(ab: F2) -> [F2; 3] {
 }
 
 /// Move free spheres `x`, `v`, `w` (masses `mass`, moments of inertia `inertia`, loads
-/// `force` and `torque`, all as long) over `dt`, as `advance_chunk`'s plain step moves each:
+/// `force` and `torque`, all as long) over `dt`, as `integrate::advance` moves each:
 /// `v += f·(dt/m)`, `x += v·dt`, `w += t·(dt/I)`. Returns the sum of every moved state (finite
 /// exactly when every state is; in no particular order).
 #[inline(always)]
@@ -64,7 +65,9 @@ pub(crate) fn move_free_spheres(
     let pairs = n / 2;
     for p in 0..pairs {
         let r = 2 * p..2 * p + 2;
-        // `dt_over`'s quotients, two bodies' at a time.
+        // `dt / m` and `dt / I` two bodies at a time: the quotients of single divisions, in
+        // half the divider's time (which held a fifth of a chunk's samples when divided one by
+        // one).
         let over_m = per_component(dtv / F2::new(mass[r.start], mass[r.start + 1]));
         let over_i = per_component(dtv / F2::new(inertia[r.start].x, inertia[r.start + 1].x));
         let (f, t) = (flat(&force[r.clone()]), flat(&torque[r.clone()]));
@@ -87,6 +90,7 @@ pub(crate) fn move_free_spheres(
     let mut sum = Vec3::new(a[0] + a[1], b[0] + b[1], c[0] + c[1]);
     if n % 2 == 1 {
         let k = n - 1;
+        // One body: `dt / m` and `dt / I` in the two lanes.
         let [over_m, over_i] = (dtv / F2::new(mass[k], inertia[k].x)).lanes();
         v[k] += force[k] * over_m;
         x[k] += v[k] * dt;
@@ -101,7 +105,7 @@ mod tests {
     use super::*;
     use ballast_core::Rng;
 
-    /// `advance_chunk`'s plain step, one body at a time.
+    /// `integrate::advance`'s operations for a free sphere without damping, one at a time.
     fn one_by_one(
         dt: f64,
         (mass, inertia): (&[f64], &[Vec3]),

@@ -370,7 +370,7 @@ impl World {
         let reference = self
             .broad
             .reference()
-            .filter(|r| self.scratch.write_centres && r.centers.len() == s.pos.len());
+            .filter(|r| self.scratch.more_steps_follow && r.centers.len() == s.pos.len());
         // SAFETY: `centre_ptr` holds the sphere centres, which the sweep writes only through
         // the writer, a moved chunk's bodies' at a time (`Sweep::place_centres`), as it moves
         // their bodies: no pair still to come reads them.
@@ -450,11 +450,11 @@ impl World {
             targets,
             n_bodies,
             dt,
-            keep_results: !scratch.skip_pair_results,
+            keep_results: !scratch.more_steps_follow,
             centres: centres.as_ref(),
             bounds: &scratch.sweep_bounds,
         };
-        scratch.pair_results_stale = scratch.skip_pair_results;
+        scratch.pair_results_stale = scratch.more_steps_follow;
         assert!(
             sweep.inputs.in_lanes(),
             "a sweep needs the two-lane pair loop"

@@ -241,14 +241,12 @@ pub(crate) struct Scratch {
     pub sweep_slip: Vec<f64>,
     /// Per body, whether a sweep's pairs add to its sum (else it gathers: a head's).
     pub sweep_adds: Vec<bool>,
-    /// The next step may leave out the result records of the pairs that only add to their
-    /// bodies' sums ([`World::run_steps`]: a step that is not its last).
-    pub skip_pair_results: bool,
-    /// The last pair evaluation left some result records out (`skip_pair_results`).
+    /// The next step is one of a [`World::run_steps`] that another step follows: its sweep may
+    /// leave out the result records of the pairs that only add to their bodies' sums, and
+    /// writes the moved bodies' sphere centres for the step after.
+    pub more_steps_follow: bool,
+    /// The last pair evaluation left some result records out (`more_steps_follow`).
     pub pair_results_stale: bool,
-    /// The next step's sweep writes the moved bodies' sphere centres for the step after
-    /// ([`World::run_steps`]: a step that is not its last).
-    pub write_centres: bool,
     /// The last step's sweep wrote every sphere centre, and judged them for the neighbour
     /// list (`true`: stale): the next step starts from them (`centres.rs`).
     pub centres_written: Option<bool>,
