@@ -34,6 +34,7 @@
 //! state broken by hand between steps stops the step with a panic.
 
 mod accumulate;
+mod balance;
 mod batch;
 mod bodies;
 mod bonds;

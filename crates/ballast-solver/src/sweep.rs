@@ -16,8 +16,8 @@
 //! is each body's incidence list order; every chunk's sums are summed in body order, so the
 //! bits are those of the two passes, for any number of threads (tests below).
 //!
-//! In parallel the chunks split into one block per thread, of about equal work by the last
-//! step's touching pairs, swept side by side: each thread then sums results its own core has
+//! In parallel the chunks split into one block per thread, in shares of the last step's work
+//! that follow the speed each block was measured at (`balance.rs`), swept side by side: each thread then sums results its own core has
 //! just written. A block's chunks that a pair of an earlier block reaches (its head: about one
 //! layer of the packing) wait for the end of all the blocks, and go in a second, parallel
 //! pass; no pair adds to a head's bodies, which gather their results from the pair slots
@@ -30,6 +30,7 @@ use rayon::prelude::*;
 use crate::accumulate::{
     pair_inputs, wall_pairs, BodyKinematics, ChunkStats, LoadSources, PairInputs, Span, CHUNK,
 };
+use crate::balance::{balance, block_costs};
 use crate::centres::CentreWriter;
 use crate::contacts::{PairForce, SweepPlan};
 use crate::integrate::{advance_chunk, BodyChunk, ChunkState, PassInputs};
@@ -128,6 +129,8 @@ struct BlockSlots<'a> {
     sums: &'a mut [BodyChunk],
     /// The block's touching pairs per chunk, counted for the next step's balance.
     touching: &'a mut [u32],
+    /// How long each of the blocks took, s.
+    seconds: &'a mut [f64],
 }
 
 /// What every block reads.
@@ -192,9 +195,13 @@ impl Sweep<'_> {
 
     /// Blocks `blocks`, with their pair results, sums and counts: split in two halves, swept
     /// side by side. Returns the blocks' stats, folded in order.
-    fn blocks(&self, blocks: std::ops::Range<usize>, slots: BlockSlots) -> ChunkStats {
+    fn blocks(&self, blocks: std::ops::Range<usize>, mut slots: BlockSlots) -> ChunkStats {
         if blocks.len() == 1 {
-            return self.block(self.chunks_of(blocks.start), slots);
+            let start = std::time::Instant::now();
+            let seconds = std::mem::take(&mut slots.seconds);
+            let stats = self.block(self.chunks_of(blocks.start), slots);
+            seconds[0] = start.elapsed().as_secs_f64();
+            return stats;
         }
         let mid = blocks.start + blocks.len() / 2;
         let (c0, cm) = (self.bounds[blocks.start], self.bounds[mid]);
@@ -204,6 +211,7 @@ impl Sweep<'_> {
         let (flags_a, flags_b) = slots.flags.split_at_mut(split);
         let (sums_a, sums_b) = slots.sums.split_at_mut(cm - c0);
         let (touching_a, touching_b) = slots.touching.split_at_mut(cm - c0);
+        let (seconds_a, seconds_b) = slots.seconds.split_at_mut(mid - blocks.start);
         let a = BlockSlots {
             first: slots.first,
             out: out_a,
@@ -211,6 +219,7 @@ impl Sweep<'_> {
             flags: flags_a,
             sums: sums_a,
             touching: touching_a,
+            seconds: seconds_a,
         };
         let b = BlockSlots {
             first: slots.first + split,
@@ -219,6 +228,7 @@ impl Sweep<'_> {
             flags: flags_b,
             sums: sums_b,
             touching: touching_b,
+            seconds: seconds_b,
         };
         let (sa, sb) = rayon::join(
             || self.blocks(blocks.start..mid, a),
@@ -244,6 +254,7 @@ impl Sweep<'_> {
             flags,
             sums,
             touching,
+            ..
         } = slots;
         let mut stats = ChunkStats::default();
         // The chunks before `started` have their bodies' sums started from their weights.
@@ -393,13 +404,18 @@ impl World {
             touching.resize(n_chunks, 0);
         }
         let n_blocks = rayon::current_num_threads().clamp(1, n_chunks.max(1));
+        scratch
+            .block_rates
+            .weights(n_blocks, &mut scratch.block_weights);
         balance(
             &plan,
             n_bodies,
             touching,
-            n_blocks,
+            &scratch.block_weights,
             &mut scratch.sweep_bounds,
         );
+        scratch.block_seconds.clear();
+        scratch.block_seconds.resize(n_blocks, 0.0);
         // Each sum is started in the sweep (`Sweep::block`) before any pair adds to it.
         scratch.sweep_slip.resize(n_bodies, 0.0);
         mark_adds(
@@ -466,6 +482,7 @@ impl World {
             flags: &mut c.flags,
             sums,
             touching,
+            seconds: &mut scratch.block_seconds,
         };
         let stats = if n_chunks == 0 {
             ChunkStats::default()
@@ -503,6 +520,16 @@ impl World {
         for &(chunk, sums) in heads.iter() {
             scratch.body_chunks[chunk] = sums;
         }
+        block_costs(
+            &plan,
+            n_bodies,
+            &scratch.sweep_touching,
+            &scratch.sweep_bounds,
+            &mut scratch.block_costs,
+        );
+        scratch
+            .block_rates
+            .record(&scratch.block_costs, &scratch.block_seconds);
         let centres_stale = centres.map(|w| w.stale());
         self.contacts.sweep = Some(plan);
         // After the sweep, before the body pass's sums are booked: the ledger's order of the
@@ -520,12 +547,6 @@ impl World {
     }
 }
 
-/// Costs of a candidate pair, a touching pair and a body, in about the instructions of a
-/// candidate pair (from cachegrind on the bench bed: about 35, 370 and 270 instructions).
-const PAIR_COST: u64 = 1;
-const TOUCHING_COST: u64 = 10;
-const BODY_COST: u64 = 8;
-
 /// Per body, whether the pairs of a sweep in blocks `bounds` add to its sum: the bodies past
 /// the heads (a head chunk's bodies gather after the blocks).
 fn mark_adds(plan: &SweepPlan, n_bodies: usize, bounds: &[usize], adds: &mut Vec<bool>) {
@@ -540,42 +561,8 @@ fn mark_adds(plan: &SweepPlan, n_bodies: usize, bounds: &[usize], adds: &mut Vec
     }
 }
 
-/// Split the chunks into `n_blocks` blocks of about equal work, by the touching pairs of the
-/// last step (`touching`): the packing's loaded bottom has many more than its top. Writes the
-/// first chunk of each block, and the end, to `bounds`.
-fn balance(
-    plan: &SweepPlan,
-    n_bodies: usize,
-    touching: &[u32],
-    n_blocks: usize,
-    bounds: &mut Vec<usize>,
-) {
-    let n_chunks = plan.first_pair.len() - 1;
-    let cost = |c: usize| {
-        let pairs = u64::from(plan.first_pair[c + 1] - plan.first_pair[c]);
-        let bodies = (((c + 1) * plan.chunk_len).min(n_bodies) - c * plan.chunk_len) as u64;
-        PAIR_COST * pairs + TOUCHING_COST * u64::from(touching[c]) + BODY_COST * bodies
-    };
-    let total: u64 = (0..n_chunks).map(cost).sum();
-    bounds.clear();
-    bounds.push(0);
-    let mut done = 0;
-    for c in 0..n_chunks {
-        // Block `bounds.len()` starts at the first chunk past its share of the work.
-        while bounds.len() < n_blocks && done * n_blocks as u64 >= total * bounds.len() as u64 {
-            bounds.push(c);
-        }
-        done += cost(c);
-    }
-    while bounds.len() < n_blocks {
-        bounds.push(n_chunks);
-    }
-    bounds.push(n_chunks);
-}
-
 #[cfg(test)]
 mod tests {
-    use super::balance;
     use crate::test_scenes::swept_box as scene;
     use crate::{World, WorldBuilder};
 
@@ -611,12 +598,27 @@ mod tests {
         plain: bool,
         steps: usize,
     ) -> (Vec<Vec<u64>>, u64) {
+        run_shared(b, threads, sweep, plain, steps, None)
+    }
+
+    /// [`run`], the blocks' shares of the work fixed to `shares` if given.
+    fn run_shared(
+        b: &WorldBuilder,
+        threads: usize,
+        sweep: bool,
+        plain: bool,
+        steps: usize,
+        shares: Option<&[u64]>,
+    ) -> (Vec<Vec<u64>>, u64) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
         pool.install(|| {
             let mut w = b.build().unwrap();
+            if let Some(s) = shares {
+                w.scratch.block_rates.pin(s.to_vec());
+            }
             w.sweep = sweep;
             w.scratch.no_plain_chunks = !plain;
             if plain {
@@ -689,28 +691,62 @@ mod tests {
         }
     }
 
-    /// The blocks split the work by the last step's touching pairs: a chunk heavy with
-    /// contacts gets a block of its own, and every block boundary is a chunk index in order.
+    /// However the work is shared between the blocks (the measured rates move the shares
+    /// every step), the bits are the same; a sweep on two threads times both blocks and books
+    /// their modelled work.
     #[test]
-    fn blocks_balance_the_touching_pairs() {
-        let plan = crate::contacts::SweepPlan {
-            chunk_len: 10,
-            first_pair: (0..=8).map(|c| c * 20).collect(),
-            earliest_reach: vec![u32::MAX; 8],
-            reach_end: (1..=8).collect(),
-            pairs: 160,
-        };
-        let mut bounds = Vec::new();
-        // Equal chunks: equal blocks.
-        balance(&plan, 80, &[0; 8], 2, &mut bounds);
-        assert_eq!(bounds, [0, 4, 8]);
-        balance(&plan, 80, &[0; 8], 4, &mut bounds);
-        assert_eq!(bounds, [0, 2, 4, 6, 8]);
-        // The first chunk carries most of the contacts: the first block is that chunk alone.
-        balance(&plan, 80, &[200, 0, 0, 0, 0, 0, 0, 0], 2, &mut bounds);
-        assert_eq!(bounds, [0, 1, 8]);
-        // Work the first chunk's share covers twice over: the block after it is empty.
-        balance(&plan, 80, &[5000, 0, 0, 0, 0, 0, 0, 0], 3, &mut bounds);
-        assert_eq!(bounds, [0, 1, 1, 8]);
+    fn any_shares_of_the_blocks_give_the_same_bits() {
+        let b = scene(0.0);
+        let (two_pass, rebuilds) = run(&b, 2, false, false, 120);
+        let shares: [&[u64]; 4] = [&[1, 9], &[9, 1], &[1, 3, 1], &[5, 1, 1]];
+        for s in shares {
+            let (swept, r) = run_shared(&b, s.len(), true, true, 120, Some(s));
+            assert_eq!(r, rebuilds);
+            assert!(two_pass == swept, "shares {s:?}: bits differ");
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut w = b.build().unwrap();
+            w.sweep = true;
+            for _ in 0..3 {
+                w.step().unwrap();
+            }
+            assert!(w.sweeps());
+            let sc = &w.scratch;
+            assert_eq!(sc.block_seconds.len(), 2);
+            assert!(
+                sc.block_seconds.iter().all(|&t| t > 0.0),
+                "{:?}",
+                sc.block_seconds
+            );
+            let plan = w.contacts.sweep.as_ref().unwrap();
+            let mut all = Vec::new();
+            let n_chunks = plan.first_pair.len() - 1;
+            crate::balance::block_costs(
+                plan,
+                w.bodies.len(),
+                &sc.sweep_touching,
+                &[0, n_chunks],
+                &mut all,
+            );
+            assert_eq!(sc.block_costs.iter().sum::<u64>(), all[0]);
+            // The pinned shares of the first runs split the chunks elsewhere.
+            let first_block = |s: &[u64]| {
+                let mut w = b.build().unwrap();
+                w.sweep = true;
+                w.scratch.block_rates.pin(s.to_vec());
+                w.step().unwrap();
+                w.step().unwrap();
+                w.scratch.sweep_bounds[1]
+            };
+            let (small, large) = (first_block(&[1, 9]), first_block(&[9, 1]));
+            assert!(
+                0 < small && small < large && large < n_chunks,
+                "{small} {large}"
+            );
+        });
     }
 }

@@ -234,6 +234,13 @@ pub(crate) struct Scratch {
     pub sweep_touching: Vec<u32>,
     /// The blocks of the last sweep (first chunk of each, and the end).
     pub sweep_bounds: Vec<usize>,
+    /// The measured speed of each block of the last sweeps, and what it gives the next.
+    pub block_rates: crate::balance::BlockRates,
+    /// The blocks' shares of the next sweep's work.
+    pub block_weights: Vec<u64>,
+    /// The blocks' modelled work and times in the last sweep.
+    pub block_costs: Vec<u64>,
+    pub block_seconds: Vec<f64>,
     /// The head chunks of the last sweep, with their body-pass sums.
     pub sweep_heads: Vec<(usize, crate::integrate::BodyChunk)>,
     /// Per body, the slip energy of its pairs as a sweep's pairs add them (their forces and
