@@ -601,14 +601,14 @@ mod tests {
         run_shared(b, threads, sweep, plain, steps, None)
     }
 
-    /// [`run`], the blocks' shares of the work fixed to `shares` if given.
+    /// [`run`], the blocks' shares of the work at step `s` fixed to `shares(s)` if given.
     fn run_shared(
         b: &WorldBuilder,
         threads: usize,
         sweep: bool,
         plain: bool,
         steps: usize,
-        shares: Option<&[u64]>,
+        shares: Option<&(dyn Fn(usize) -> Vec<u64> + Sync)>,
     ) -> (Vec<Vec<u64>>, u64) {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -616,9 +616,6 @@ mod tests {
             .unwrap();
         pool.install(|| {
             let mut w = b.build().unwrap();
-            if let Some(s) = shares {
-                w.scratch.block_rates.pin(s.to_vec());
-            }
             w.sweep = sweep;
             w.scratch.no_plain_chunks = !plain;
             if plain {
@@ -638,6 +635,9 @@ mod tests {
             for s in 0..steps {
                 if sweep {
                     assert!(w.can_sweep() || s == 0, "the scene must sweep");
+                }
+                if let Some(f) = shares {
+                    w.scratch.block_rates.pin(f(s));
                 }
                 w.step().unwrap();
                 if s % 10 == 9 {
@@ -691,8 +691,8 @@ mod tests {
         }
     }
 
-    /// However the work is shared between the blocks (the measured rates move the shares
-    /// every step), the bits are the same; a sweep on two threads times both blocks and books
+    /// However the work is shared between the blocks, fixed or changed every step (as the
+    /// measured rates change it), the bits are the same; a sweep on two threads times both blocks and books
     /// their modelled work.
     #[test]
     fn any_shares_of_the_blocks_give_the_same_bits() {
@@ -700,9 +700,23 @@ mod tests {
         let (two_pass, rebuilds) = run(&b, 2, false, false, 120);
         let shares: [&[u64]; 4] = [&[1, 9], &[9, 1], &[1, 3, 1], &[5, 1, 1]];
         for s in shares {
-            let (swept, r) = run_shared(&b, s.len(), true, true, 120, Some(s));
+            let (swept, r) = run_shared(&b, s.len(), true, true, 120, Some(&|_| s.to_vec()));
             assert_eq!(r, rebuilds);
             assert!(two_pass == swept, "shares {s:?}: bits differ");
+        }
+        // Shares that change every step, as measured ones do.
+        for threads in [2, 3] {
+            let every_step = |step: usize| {
+                (0..threads)
+                    .map(|k| 1 + ((step * 7 + k * 3) % 10) as u64)
+                    .collect()
+            };
+            let (swept, r) = run_shared(&b, threads, true, true, 120, Some(&every_step));
+            assert_eq!(r, rebuilds);
+            assert!(
+                two_pass == swept,
+                "{threads} threads, shares of every step: bits differ"
+            );
         }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
